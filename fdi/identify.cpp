@@ -106,6 +106,63 @@ std::vector<OutputFit> ComputeFitPooled(const StateSpaceModel& model,
   return fit;
 }
 
+void CenterOneStepResidual(StateSpaceModel& model, const std::vector<Experiment>& raw) {
+  ValidateModel(model);
+  // The pooled means of inputs and outputs are not exactly related by the model's DC gain, which
+  // leaves a constant one-step residual. Shift the output offset by delta so that the mean one-step
+  // residual over the identification data is zero: a change delta of the (scaled) output offset
+  // changes the residual by -F(1) delta, F(1) = I - C (I - (A - K C))^-1 K. F(1) is the steady-state
+  // slope, so the mean is taken after the observer's start-up transient (until rho(A - K C)^k < 1e-8,
+  // at most half of each record; a deadbeat observer, rho = 0, settles in n steps).
+  {
+    const Eigen::Index q = model.C.rows(), n = model.A.rows();
+    const double rho = (model.A - model.K * model.C).eigenvalues().cwiseAbs().maxCoeff();
+    const double settle = rho < 1e-12 ? static_cast<double>(n)
+                          : rho < 1.0 ? std::ceil(std::log(1e-8) / std::log(rho)) : 1e9;
+    Eigen::VectorXd mean_e = Eigen::VectorXd::Zero(q);
+    double count = 0.0;
+    for (const auto& ex : raw) {
+      const Eigen::MatrixXd e = ex.y - PredictOneStep(model, ex.u, ex.y);
+      const Eigen::Index first = std::min<Eigen::Index>(
+          std::max<Eigen::Index>(FitWarmup(model, 1), static_cast<Eigen::Index>(std::min(settle, 1e9))), e.cols() / 2);
+      mean_e += e.rightCols(e.cols() - first).rowwise().sum();
+      count += static_cast<double>(e.cols() - first);
+    }
+    if (count > 0) {
+      mean_e = model.output_scale.cwiseInverse().asDiagonal() * (mean_e / count);
+      const Eigen::MatrixXd F1 =
+          Eigen::MatrixXd::Identity(q, q) -
+          model.C * (Eigen::MatrixXd::Identity(n, n) - (model.A - model.K * model.C)).lu().solve(model.K);
+      const Eigen::VectorXd delta = F1.completeOrthogonalDecomposition().solve(mean_e);
+      if (delta.allFinite()) model.output_offset += model.output_scale.cwiseProduct(delta);
+    }
+  }
+  model.output_max_deviation.setZero();
+  for (const auto& ex : raw)
+    model.output_max_deviation = model.output_max_deviation.cwiseMax(
+        (ex.y.colwise() - model.output_offset).cwiseAbs().rowwise().maxCoeff());
+}
+
+Eigen::MatrixXd InnovationCovariance(const StateSpaceModel& model, const std::vector<Experiment>& raw) {
+  const Eigen::Index q = static_cast<Eigen::Index>(model.outputs.size());
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(q);
+  Eigen::MatrixXd sum2 = Eigen::MatrixXd::Zero(q, q);
+  double count = 0.0;
+  const Eigen::Index first = FitWarmup(model, 1);
+  for (const auto& ex : raw) {
+    if (ex.y.cols() <= first) continue;
+    const Eigen::MatrixXd e = model.output_scale.cwiseInverse().asDiagonal() *
+                              (ex.y - PredictOneStep(model, ex.u, ex.y)).rightCols(ex.y.cols() - first);
+    sum += e.rowwise().sum();
+    sum2.noalias() += e * e.transpose();
+    count += static_cast<double>(e.cols());
+  }
+  if (count < 2) throw TooFewSamplesError("innovation covariance: too few samples after the warm-up");
+  const Eigen::VectorXd mean = sum / count;
+  Eigen::MatrixXd S = sum2 / count - mean * mean.transpose();
+  return 0.5 * (S + S.transpose());
+}
+
 StateSpaceModel IdentifyModel(const std::vector<Experiment>& raw, double dt,
                               const std::vector<std::string>& input_names,
                               const std::vector<std::string>& output_names,
@@ -138,41 +195,10 @@ StateSpaceModel IdentifyModel(const std::vector<Experiment>& raw, double dt,
   model.hankel_singular_values = r.hankel_singular_values;
   model.source = sources;
   ValidateModel(model);
-  // Offset consistency: the pooled means of inputs and outputs are not exactly related by the
-  // model's DC gain, which leaves a constant one-step residual. Shift the output offset by delta so
-  // that the mean one-step residual over the identification data is zero: a change delta of the
-  // (scaled) output offset changes the residual by -F(1) delta, F(1) = I - C (I - (A - K C))^-1 K.
-  // F(1) is the steady-state slope, so the mean is taken after the observer's start-up transient
-  // (until rho(A - K C)^k < 1e-8, at most half of each record).
-  {
-    const Eigen::Index q = model.C.rows(), n = model.A.rows();
-    const double rho = (model.A - model.K * model.C).eigenvalues().cwiseAbs().maxCoeff();
-    const double settle = rho > 0.0 && rho < 1.0 ? std::ceil(std::log(1e-8) / std::log(rho)) : 1e9;
-    Eigen::VectorXd mean_e = Eigen::VectorXd::Zero(q);
-    double count = 0.0;
-    for (const auto& ex : raw) {
-      const Eigen::MatrixXd e = ex.y - PredictOneStep(model, ex.u, ex.y);
-      const Eigen::Index first = std::min<Eigen::Index>(
-          std::max<Eigen::Index>(FitWarmup(model, 1), static_cast<Eigen::Index>(std::min(settle, 1e9))), e.cols() / 2);
-      mean_e += e.rightCols(e.cols() - first).rowwise().sum();
-      count += static_cast<double>(e.cols() - first);
-    }
-    if (count > 0) {
-      mean_e = model.output_scale.cwiseInverse().asDiagonal() * (mean_e / count);
-      const Eigen::MatrixXd F1 =
-          Eigen::MatrixXd::Identity(q, q) -
-          model.C * (Eigen::MatrixXd::Identity(n, n) - (model.A - model.K * model.C)).lu().solve(model.K);
-      const Eigen::VectorXd delta = F1.completeOrthogonalDecomposition().solve(mean_e);
-      if (delta.allFinite()) model.output_offset += model.output_scale.cwiseProduct(delta);
-    }
-  }
-  {
-    model.output_max_deviation.setZero();
-    for (const auto& ex : raw)
-      model.output_max_deviation = model.output_max_deviation.cwiseMax(
-          (ex.y.colwise() - model.output_offset).cwiseAbs().rowwise().maxCoeff());
-  }
+  CenterOneStepResidual(model, raw);
   model.fit = ComputeFitPooled(model, raw);
+  model.innovation_covariance = InnovationCovariance(model, raw);
+  model.method = "okid";
   if (details) *details = std::move(r);
   return model;
 }

@@ -68,6 +68,16 @@ Bank IdentifyBank(const std::vector<Experiment>& raw, double dt,
                   const std::vector<SourceRange>& sources = {},
                   std::vector<OkidResult>* details = nullptr);
 
+/// The offset correction of the file comment: shifts model.output_offset by delta so that the mean
+/// one-step residual over `raw` (after the observer's start-up transient) is zero, then recomputes
+/// output_max_deviation. Used by IdentifyModel and IdentifyArxModel.
+void CenterOneStepResidual(StateSpaceModel& model, const std::vector<Experiment>& raw);
+
+/// Covariance (q x q, scaled units) of the one-step error (y - y^) ./ output_scale over every
+/// experiment, each run from x = 0 with its first FitWarmup(model, 1) samples excluded, pooled.
+/// Throws TooFewSamplesError if fewer than 2 samples remain.
+Eigen::MatrixXd InnovationCovariance(const StateSpaceModel& model, const std::vector<Experiment>& raw);
+
 /// Fit pooled over several experiments: VAF per output over the concatenation of every experiment's
 /// predictions (each experiment run separately from x = 0, warm-up excluded in each).
 std::vector<OutputFit> ComputeFitPooled(const StateSpaceModel& model,

@@ -57,6 +57,9 @@ struct StateSpaceModel {
   Eigen::VectorXd output_scale;       ///< q, raw units per model unit (> 0)
   Eigen::VectorXd output_max_deviation;  ///< q, max |y_raw - output_offset| over identification data
   Eigen::VectorXd hankel_singular_values;  ///< singular values of the Hankel matrix H(0), descending
+  Eigen::MatrixXd innovation_covariance;  ///< q x q, scaled units: covariance of the one-step error
+                                          ///< on the identification data (empty if unknown)
+  std::string method = "okid";        ///< how it was obtained: okid, arx, kalman
   std::vector<OutputFit> fit;         ///< q entries, on the identification data
   std::vector<SourceRange> source;    ///< logs and time ranges used
 };

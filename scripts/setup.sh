@@ -14,6 +14,7 @@ packages=(
   libeigen3-dev libsundials-dev libbullet-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin libhdf5-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -105,6 +105,12 @@ void MemoryLog::Row(const std::vector<double>& values) {
   for (size_t i = 0; i < values.size() && i < data_.size(); ++i) data_[i].push_back(values[i]);
 }
 
+bool MemoryLog::Has(const std::string& name) const {
+  for (const auto& c : columns_)
+    if (c.name == name) return true;
+  return false;
+}
+
 const std::vector<double>& MemoryLog::Column(const std::string& name) const {
   for (size_t i = 0; i < columns_.size(); ++i)
     if (columns_[i].name == name) return data_[i];

@@ -52,6 +52,7 @@ class MemoryLog final : public LogSink {
   void Row(const std::vector<double>& values) override;
   /// Column by name; throws std::out_of_range for an unknown name.
   const std::vector<double>& Column(const std::string& name) const;
+  bool Has(const std::string& name) const;
   size_t rows() const { return data_.empty() ? 0 : data_[0].size(); }
   const std::vector<LogColumn>& columns() const { return columns_; }
 

@@ -4,13 +4,16 @@
 #include <chrono>
 #include <limits>
 #include <cmath>
+#include <memory>
 
 #include "dynamics/linearize.h"
 #include "dynamics/vehicle.h"
 #include "sim/errors.h"
+#include "sim/fdi_outcome.h"
 #include "sim/wind.h"
 #include "sim/world.h"
 #include "sim/navigation.h"
+#include "fdi/monitor.h"
 #include "sensors/faults.h"
 #include "sensors/suite.h"
 
@@ -194,6 +197,16 @@ std::vector<LogColumn> LogColumnsFor(const Scenario& s) {
   for (int c : FaultyChannels(s))
     cols.push_back({std::string("fault_") + sensors::ChannelName(static_cast<sensors::Channel>(c)), "0/1",
                     "1 where a fault is active on the channel at t"});
+  if (s.fdi.enabled) {
+    const fdi::FdiMonitor probe(s.fdi.bank, s.fdi.monitor, s.dt());
+    const bool stat = s.fdi.monitor.detector.type != fdi::DetectorType::kThreshold;
+    for (const auto& ch : probe.residual_channels()) {
+      cols.push_back({"res_" + ch, "-", "FDI residual R_k (seed paper eq. 4.1) of the channel at t"});
+      if (stat) cols.push_back({"stat_" + ch, "-", "FDI detector statistic of the channel at t (compared with its threshold)"});
+      cols.push_back({"alarm_" + ch, "0/1/2", "FDI state of the channel at t: 0 none, 1 warning (outside the envelope), 2 alarm"});
+    }
+    cols.push_back({"fdi_envelope", "0/1", "1 while the vehicle is inside the identification envelope"});
+  }
   return cols;
 }
 
@@ -263,6 +276,46 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
   NavigationFilter nav_filter(s.navigation, sensors::EarthField_W(s.sensors.mag), dt);
   const double baro_reference = -x[dynamics::kPosD];  // the baro is zeroed at the start altitude
 
+  // 3. the FDI monitor and, with reconfiguration, the observers that stand in for a declared sensor
+  std::unique_ptr<fdi::FdiMonitor> monitor;
+  std::vector<int> fdi_out;  // sensors::Channel of each monitor output
+  std::vector<int> fdi_in;   // 0 col, 1 lat, 2 lon, 3 ped of each monitor input
+  std::unique_ptr<fdi::GeneralizedObservers> stand_in;
+  std::vector<int> stand_in_out, stand_in_in;
+  std::vector<char> declared(sensors::kNumChannels, 0);    // a channel the FDI declared faulty
+  std::vector<char> reconfigured(sensors::kNumChannels, 0);
+  auto control_index = [](const std::string& name) {
+    static const char* kNames[] = {"u_col", "u_lat", "u_lon", "u_ped"};
+    for (int i = 0; i < 4; ++i)
+      if (name == kNames[i]) return i;
+    throw SetupError("FDI model input '" + name + "' is not a control of the simulator");
+  };
+  auto channel_index = [](const std::string& name) {
+    const auto c = sensors::ParseChannel(name);
+    if (!c) throw SetupError("FDI model output '" + name + "' is not a sensor channel of the simulator");
+    return static_cast<int>(*c);
+  };
+  if (s.fdi.enabled) {
+    monitor = std::make_unique<fdi::FdiMonitor>(s.fdi.bank, s.fdi.monitor, dt);
+    for (const auto& n : monitor->output_names()) fdi_out.push_back(channel_index(n));
+    for (const auto& n : monitor->input_names()) fdi_in.push_back(control_index(n));
+    if (options.calibrator) {
+      if (options.calibrator->channels() != monitor->residual_channels())
+        throw SetupError("the threshold calibrator's channels differ from the monitor's residual channels");
+      options.calibrator->BeginRun();
+    }
+    if (s.fdi.reconfigure) {
+      const fdi::StateSpaceModel& full = s.fdi.reconfiguration_model;
+      if (std::abs(full.dt - dt) > 1e-9 * dt)
+        throw SetupError("the reconfiguration model's dt (" + FormatDouble(full.dt) + " s) must be the control tick (" +
+                         FormatDouble(dt) + " s)");
+      stand_in = std::make_unique<fdi::GeneralizedObservers>(full);
+      for (const auto& n : full.outputs) stand_in_out.push_back(channel_index(n));
+      for (const auto& n : full.inputs) stand_in_in.push_back(control_index(n));
+    }
+  }
+  FdiTrace fdi_trace;  // per tick alarms, statistics and labels, for the outcomes
+
   const std::vector<LogColumn> columns = LogColumnsFor(s);
   const std::vector<int> faulty = FaultyChannels(s);
   std::vector<double> row(columns.size());
@@ -304,7 +357,31 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
     injector.Apply(k, t, &rd, &labels);
     timer.Lap(&result.stage.sensors);
 
-    // 2. the navigation filter updates (or the truth is passed through, for comparison)
+    // 2. the navigation filter updates (or the truth is passed through, for comparison). With
+    // reconfiguration, a channel the FDI has declared faulty is replaced by the estimate of the
+    // observer that never uses it (the virtual sensor).
+    auto control_value = [](const dynamics::Controls& u, int i) {
+      return i == 0 ? u.col : i == 1 ? u.lat : i == 2 ? u.lon : u.ped;
+    };
+    sensors::Readings rd_nav = rd;
+    if (stand_in) {
+      Eigen::VectorXd su(static_cast<Eigen::Index>(stand_in_in.size())), sy(static_cast<Eigen::Index>(stand_in_out.size()));
+      for (size_t i = 0; i < stand_in_in.size(); ++i) su[static_cast<Eigen::Index>(i)] = control_value(u_prev, stand_in_in[i]);
+      for (size_t j = 0; j < stand_in_out.size(); ++j) sy[static_cast<Eigen::Index>(j)] = rd.value[stand_in_out[j]];
+      if (su.allFinite() && sy.allFinite()) {
+        stand_in->Step(su, sy);
+        for (size_t j = 0; j < stand_in_out.size(); ++j) {
+          const int c = stand_in_out[j];
+          if (!declared[c]) continue;
+          rd_nav.value[c] = stand_in->Prediction(static_cast<int>(j))[static_cast<Eigen::Index>(j)];
+          if (!reconfigured[c]) {
+            reconfigured[c] = 1;
+            result.events.push_back({t, "reconfiguration", sensors::ChannelName(static_cast<sensors::Channel>(c)),
+                                     "the navigation filter takes the observer estimate that does not use this sensor"});
+          }
+        }
+      }
+    }
     NavEstimate nav;
     if (s.nav_from_truth) {
       nav.p_W = truth.p_W;
@@ -322,18 +399,18 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
       }
       NavInputs in;
       in.t = t;
-      in.gyro_B = Eigen::Vector3d(rd.value[sensors::kGyroX], rd.value[sensors::kGyroY], rd.value[sensors::kGyroZ]);
-      in.acc_B = Eigen::Vector3d(rd.value[sensors::kAccX], rd.value[sensors::kAccY], rd.value[sensors::kAccZ]);
-      in.gps_new = rd.fresh[sensors::kGroupGps];
-      in.gps_p_W = Eigen::Vector3d(rd.value[sensors::kGpsX], rd.value[sensors::kGpsY], rd.value[sensors::kGpsZ]);
-      in.gps_v_W = Eigen::Vector3d(rd.value[sensors::kGpsVx], rd.value[sensors::kGpsVy], rd.value[sensors::kGpsVz]);
-      in.mag_new = rd.fresh[sensors::kGroupMag];
-      in.mag_B = Eigen::Vector3d(rd.value[sensors::kMagX], rd.value[sensors::kMagY], rd.value[sensors::kMagZ]);
-      in.baro_new = rd.fresh[sensors::kGroupBaro];
-      in.baro_alt = rd.value[sensors::kBaroAlt] + baro_reference;
-      in.sonar_new = rd.fresh[sensors::kGroupSonar];
-      in.sonar_range = rd.value[sensors::kSonar];
-      in.sonar_valid = rd.value[sensors::kSonar] != s.sensors.sonar.out_of_range_value;
+      in.gyro_B = Eigen::Vector3d(rd_nav.value[sensors::kGyroX], rd_nav.value[sensors::kGyroY], rd_nav.value[sensors::kGyroZ]);
+      in.acc_B = Eigen::Vector3d(rd_nav.value[sensors::kAccX], rd_nav.value[sensors::kAccY], rd_nav.value[sensors::kAccZ]);
+      in.gps_new = rd_nav.fresh[sensors::kGroupGps];
+      in.gps_p_W = Eigen::Vector3d(rd_nav.value[sensors::kGpsX], rd_nav.value[sensors::kGpsY], rd_nav.value[sensors::kGpsZ]);
+      in.gps_v_W = Eigen::Vector3d(rd_nav.value[sensors::kGpsVx], rd_nav.value[sensors::kGpsVy], rd_nav.value[sensors::kGpsVz]);
+      in.mag_new = rd_nav.fresh[sensors::kGroupMag];
+      in.mag_B = Eigen::Vector3d(rd_nav.value[sensors::kMagX], rd_nav.value[sensors::kMagY], rd_nav.value[sensors::kMagZ]);
+      in.baro_new = rd_nav.fresh[sensors::kGroupBaro];
+      in.baro_alt = rd_nav.value[sensors::kBaroAlt] + baro_reference;
+      in.sonar_new = rd_nav.fresh[sensors::kGroupSonar];
+      in.sonar_range = rd_nav.value[sensors::kSonar];
+      in.sonar_valid = rd_nav.value[sensors::kSonar] != s.sensors.sonar.out_of_range_value;
       try {
         nav = k == 0 ? nav_filter.estimate() : nav_filter.Update(in);
       } catch (const NavError& e) {
@@ -343,7 +420,31 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
     }
     timer.Lap(&result.stage.navigation);
 
-    // 3. the FDI bank steps here (issue "Detect it")
+    // 3. the FDI bank steps on u_{k-1} (the input in force when the samples were taken) and y_k
+    if (monitor) {
+      Eigen::VectorXd mu(static_cast<Eigen::Index>(fdi_in.size())), my(static_cast<Eigen::Index>(fdi_out.size()));
+      for (size_t i = 0; i < fdi_in.size(); ++i) mu[static_cast<Eigen::Index>(i)] = control_value(u_prev, fdi_in[i]);
+      for (size_t j = 0; j < fdi_out.size(); ++j) my[static_cast<Eigen::Index>(j)] = rd.value[fdi_out[j]];
+      fdi::EnvelopeSample env;
+      const bool nav_ok = nav.v_W.allFinite() && nav.q_WB.coeffs().allFinite();
+      const Eigen::Vector3d v_env = s.fdi.envelope_from_truth || !nav_ok ? v_W : nav.v_W;
+      const Euler e_env = s.fdi.envelope_from_truth || !nav_ok ? euler : EulerOf(nav.q_WB.normalized());
+      env.horizontal_speed = std::hypot(v_env.x(), v_env.y());
+      env.vertical_speed = std::abs(v_env.z());
+      env.pitch = std::abs(e_env.pitch);
+      env.roll = std::abs(e_env.roll);
+      if (mu.allFinite() && my.allFinite()) {
+        monitor->Step(mu, my, env);
+        if (options.calibrator) options.calibrator->Add(monitor->persistent_statistic(), monitor->residual());
+        for (auto& ev : monitor->TakeEvents()) result.events.push_back({t, ev.kind, ev.channel, ev.detail});
+        for (size_t r = 0; r < monitor->residual_channels().size(); ++r) {
+          const int o = monitor->isolated_output()[r];
+          if (monitor->alarm()[r] == fdi::AlarmLevel::kAlarm && o >= 0) declared[fdi_out[static_cast<size_t>(o)]] = 1;
+        }
+        fdi_trace.Record(*monitor, labels);
+      }
+    }
+    timer.Lap(&result.stage.fdi);
 
     // 4. safety limits and the end of the run
     bool integrate = k < n_ticks;
@@ -463,6 +564,17 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
       for (int j = 0; j < 3; ++j) row[i++] = nav.v_W[j];
       for (int j = 0; j < 3; ++j) row[i++] = nav.p_W[j];
       for (int c : faulty) row[i++] = labels[c];
+      if (monitor) {
+        const bool stat = s.fdi.monitor.detector.type != fdi::DetectorType::kThreshold;
+        const auto n = monitor->residual_channels().size();
+        for (size_t r = 0; r < n; ++r) {
+          const bool have = monitor->samples() > 0;
+          row[i++] = have ? monitor->residual()[static_cast<Eigen::Index>(r)] : std::nan("");
+          if (stat) row[i++] = have ? monitor->statistic()[static_cast<Eigen::Index>(r)] : std::nan("");
+          row[i++] = have ? static_cast<double>(monitor->alarm()[r]) : 0.0;
+        }
+        row[i++] = monitor->inside_envelope() ? 1.0 : 0.0;
+      }
       options.log->Row(row);
       timer.Lap(&result.stage.log);
     }
@@ -482,6 +594,11 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
   result.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   result.integrator = integrator.stats();
   for (const auto& e : injector.events()) result.events.push_back({e.t, e.kind, e.channel, e.detail});
+  if (monitor) {
+    if (options.calibrator) options.calibrator->EndRun();
+    result.fdi = true;
+    fdi_trace.Outcomes(s.faults, 0.0, dt, result.duration_flown, &result.faults, &result.false_alarms);
+  }
   std::stable_sort(result.events.begin(), result.events.end(),
                    [](const RunEvent& a, const RunEvent& b) { return a.t < b.t; });
   result.events.push_back({result.status_time, "status", "", RunStatusName(result.status) + ": " + result.status_reason});

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "dynamics/trim.h"
+#include "fdi/calibrate.h"
 #include "sim/integrator.h"
 #include "sim/log.h"
 #include "sim/scenario.h"
@@ -34,6 +35,7 @@ struct StageTimes {
   double wind = 0.0;
   double integrate = 0.0;
   double log = 0.0;
+  double fdi = 0.0;
   double other = 0.0;
 };
 
@@ -43,6 +45,25 @@ struct RunEvent {
   std::string kind;
   std::string channel;
   std::string detail;
+};
+
+/// What the FDI monitor made of one injected fault (summary.json `faults`).
+struct FaultOutcome {
+  std::string channel;        ///< the faulty channel
+  std::string type;           ///< stuck, drift, multiplicative, ...
+  double onset_s = 0.0;       ///< s
+  double end_s = 0.0;         ///< s (the run's end when the fault lasts)
+  bool detected = false;      ///< an alarm (level 2) on `channel` in [onset, end]
+  std::string detected_by;    ///< residual channel of the first alarm in [onset, end] ("" if none)
+  double detection_time_s = -1.0;  ///< s from onset to the first alarm on `channel` (-1 if none)
+  double peak_statistic = 0.0;     ///< max persistent statistic of `channel` in [onset, end] (ROC)
+};
+
+/// Alarms on a residual channel while that channel had no active fault (summary.json `false_alarms`).
+struct ChannelFalseAlarms {
+  std::string channel;
+  int count = 0;
+  double peak_statistic = 0.0;  ///< max persistent statistic while the channel had no active fault
 };
 
 struct RunResult {
@@ -59,6 +80,9 @@ struct RunResult {
   StageTimes stage;            ///< filled when profiling was asked for
   std::vector<RunEvent> events;  ///< in time order
   std::string nav_stats;       ///< accepted/rejected updates per sensor of the navigation filter
+  bool fdi = false;            ///< the scenario had an fdi: section
+  std::vector<FaultOutcome> faults;              ///< one per injected fault and channel (with fdi)
+  std::vector<ChannelFalseAlarms> false_alarms;  ///< one per residual channel (with fdi)
 
   double real_time_factor() const { return wall_s > 0 ? duration_flown / wall_s : 0.0; }
 };
@@ -67,6 +91,9 @@ struct RunOptions {
   LogSink* log = nullptr;                    ///< where rows go (none: nothing logged)
   const std::atomic<bool>* stop = nullptr;   ///< set asynchronously (Ctrl-C) to end the run
   bool profile = false;                      ///< measure stage times
+  /// With an fdi: section: receives every sample's persistent statistic and residual (threshold
+  /// calibration from fault-free runs). Must have the monitor's residual channels.
+  fdi::ThresholdCalibrator* calibrator = nullptr;
 };
 
 /// The columns of this scenario's log.csv: the state columns of LogColumns(), the sensor

@@ -1,4 +1,5 @@
 #include "sim/scenario.h"
+#include "sim/fdi_config.h"
 
 #include <algorithm>
 #include <cmath>
@@ -378,6 +379,7 @@ Scenario LoadScenario(const std::string& path, const ScenarioOverrides& override
   for (YamlMap m : top.MapList("faults")) s.faults.push_back(ReadFault(m, s.duration));
   ReadWorld(top.Map("world"), &s.world);
   ReadNavigation(top.Map("navigation"), s.sensors, &s.nav_from_truth, &s.navigation);
+  if (top.Has("fdi")) ReadFdiSection(top.Map("fdi"), s.dt(), &s.fdi);
   top.Finish();
 
   for (const auto& [k, v] : ov.values) {
@@ -385,6 +387,15 @@ Scenario LoadScenario(const std::string& path, const ScenarioOverrides& override
   }
   s.resolved_yaml = top.ResolvedText();
   return s;
+}
+
+std::vector<sensors::FaultSpec> LoadFaultsFile(const std::string& path, double duration) {
+  YamlMap top = YamlMap::LoadFile(path);
+  if (!top.Has("faults")) top.FailHere("a faults file has one key, faults: (a list in the scenario's faults format)");
+  std::vector<sensors::FaultSpec> faults;
+  for (YamlMap m : top.MapList("faults")) faults.push_back(ReadFault(m, duration));
+  top.Finish();
+  return faults;
 }
 
 }  // namespace helisim::sim

@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "dynamics/vehicle.h"
+#include "fdi/monitor.h"
 #include "sim/controller.h"
 #include "sim/integrator.h"
 #include "sim/manoeuvre.h"
@@ -72,6 +73,38 @@ struct SafetyLimits {
   double min_rotor_speed = 100.0;         ///< rad/s, rotor speed below -> diverged (rotor stall)
 };
 
+/// The fdi: section: the bank that runs in the loop (step 3 of the tick, sim/run.h).
+///
+/// \code{.yaml}
+/// fdi:
+///   bank: ../../bank.yaml          # from helisim identify --per-output (or baseline); relative to this file
+///   structure: dedicated           # dedicated | global | generalized
+///   detector: {type: threshold, persistence: 1, cusum_drift: 0.5, glr_window: 50}
+///   thresholds: thr.yaml           # from helisim calibrate, or inline {gyro_x: 25, ...}
+///   smoothing: 0.5                 # s, moving average of the default residuals (0: none)
+///   collapse_window: 1.0           # s (at least 30 samples): adds <channel>.flat, the frozen-sensor
+///                                  # residual (0: none)
+///   residuals:                     # optional; default one per bank output with weight 1/var
+///     - {channel: gyro_z, outputs: [gyro_z], weights: [1.0], smoothing: 1}
+///     - {channel: gyro_z.flat, outputs: [gyro_z], smoothing: 100, collapse: true}
+///   envelope: {enabled: true, max_horizontal_speed: 10, max_vertical_speed: 2, max_pitch_deg: 20,
+///              max_roll_deg: 10, source: navigation}
+///   warmup: 1.0                    # s
+///   clear: 1.0                     # s
+///   reconfiguration: {enabled: false, model: full.yaml}  # a model on all monitored outputs
+/// \endcode
+struct FdiSection {
+  bool enabled = false;
+  std::string bank_file;              ///< path as resolved (relative to the working directory)
+  fdi::Bank bank;
+  fdi::MonitorConfig monitor;
+  std::string thresholds_file;        ///< "" when inline or absent
+  bool envelope_from_truth = false;   ///< envelope.source: truth (default: navigation)
+  bool reconfigure = false;
+  std::string reconfiguration_model_file;
+  fdi::StateSpaceModel reconfiguration_model;
+};
+
 struct Scenario {
   std::string file;                 ///< the scenario file it came from
   std::string name;
@@ -94,6 +127,7 @@ struct Scenario {
   WorldParams world;                        ///< world: terrain and obstacles
   bool nav_from_truth = false;              ///< navigation.source: truth (true) or filter
   NavParams navigation;                     ///< navigation filter parameters
+  FdiSection fdi;                           ///< fdi: the monitor in the loop (enabled = present)
   std::string resolved_yaml;        ///< the scenario with every default filled in
 
   double dt() const { return 1.0 / control_rate; }
@@ -110,5 +144,9 @@ struct ScenarioOverrides {
 /// Loads and validates a scenario. Throws ScenarioError naming file:line:col, key path, value and
 /// constraint for any bad input; nothing is flown.
 Scenario LoadScenario(const std::string& path, const ScenarioOverrides& overrides = {});
+
+/// A faults file: a YAML mapping with one key, `faults:`, a list in the scenario's format (for
+/// `helisim fdi --inject`). `duration`: s of data (a fault must start before it). Throws ScenarioError.
+std::vector<sensors::FaultSpec> LoadFaultsFile(const std::string& path, double duration);
 
 }  // namespace helisim::sim

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "sim/errors.h"
+#include "sim/fdi_outcome.h"
 #include "sim/yaml_doc.h"
 
 namespace helisim::sim {
@@ -66,6 +67,13 @@ std::string SummaryJson(const Scenario& s, const RunResult& r, const std::string
   int n_faults = 0;
   for (const auto& e : r.events) n_faults += e.kind == "fault_onset";
   o << "  \"fault_onsets\": " << n_faults << ",\n";
+  if (r.fdi) {
+    o << "  \"fdi\": {\"bank\": " << JsonString(s.fdi.bank_file) << ", \"structure\": "
+      << JsonString(fdi::BankStructureName(s.fdi.monitor.structure)) << ", \"detector\": "
+      << JsonString(fdi::DetectorTypeName(s.fdi.monitor.detector.type)) << ", \"thresholds\": "
+      << JsonString(s.fdi.thresholds_file) << ", \"reconfiguration\": " << (s.fdi.reconfigure ? "true" : "false") << "},\n";
+    o << FdiOutcomeJson(r.faults, r.false_alarms) << ",\n";
+  }
   o << "  \"controller\": {\"closed_loop_spectral_radius\": " << Num(r.controller_spectral_radius)
     << ", \"closed_loop_min_damping\": " << Num(r.controller_min_damping) << "}\n";
   o << "}\n";

@@ -145,6 +145,13 @@ bool YamlMap::Has(const std::string& key) const {
 }
 
 bool YamlMap::IsList(const std::string& key) const { return Get(key).IsSequence(); }
+bool YamlMap::IsScalar(const std::string& key) const { return Get(key).IsScalar(); }
+std::vector<std::string> YamlMap::Keys() const {
+  std::vector<std::string> keys;
+  if (node_.IsMap())
+    for (const auto& kv : node_) keys.push_back(kv.first.as<std::string>());
+  return keys;
+}
 
 void YamlMap::Fail(const std::string& key, const std::string& constraint) const {
   YAML::Node n = node_.IsMap() ? node_[key] : YAML::Node();
@@ -283,6 +290,22 @@ std::vector<double> YamlMap::NumberList(const std::string& key, const std::vecto
   return Numbers(key, def, count, min, max, unit);
 }
 
+std::vector<std::string> YamlMap::StringList(const std::string& key, size_t min_count) {
+  MarkRead(key);
+  const YAML::Node n = Get(key);
+  if (!n.IsDefined() || n.IsNull() || !n.IsSequence() || n.size() < min_count)
+    Fail(key, "expected a list of at least " + std::to_string(min_count) + " names");
+  std::vector<std::string> v;
+  YAML::Node out(YAML::NodeType::Sequence);
+  for (const auto& item : n) {
+    if (!item.IsScalar()) Fail(key, "expected a list of names (strings)");
+    v.push_back(item.Scalar());
+    out.push_back(item.Scalar());
+  }
+  out_[key] = out;
+  return v;
+}
+
 YamlMap YamlMap::Map(const std::string& key) {
   MarkRead(key);
   YAML::Node n = Get(key);
@@ -333,6 +356,44 @@ std::vector<YamlMap> YamlMap::MapList(const std::string& key) {
     list.push_back(YamlMap(e, out[i], file_, dir_, p, overrides_));
   }
   return list;
+}
+
+namespace {
+std::string FlowText(const YAML::Node& n) {
+  YAML::Emitter em;
+  em.SetMapFormat(YAML::Flow);
+  em.SetSeqFormat(YAML::Flow);
+  em << n;
+  return em.c_str();
+}
+}  // namespace
+
+std::string YamlMap::ValueText(const std::string& key) {
+  MarkRead(key);
+  YAML::Node n = Get(key);
+  if (!n.IsDefined() || n.IsNull()) Fail(key, "expected a value");
+  out_[key] = YAML::Clone(n);
+  return FlowText(n);
+}
+
+std::string YamlMap::Location(const std::string& key) const {
+  return Where(node_.IsMap() ? node_[key] : YAML::Node());
+}
+
+std::vector<std::string> YamlMap::ValueTexts(const std::string& key, size_t min_count) {
+  MarkRead(key);
+  YAML::Node n = Get(key);
+  if (!n.IsDefined() || n.IsNull() || !n.IsSequence() || n.size() < min_count)
+    Fail(key, "expected a list of at least " + std::to_string(min_count) + " values");
+  std::vector<std::string> out;
+  for (const auto& e : n) {
+    if (!e.IsDefined() || e.IsNull()) Fail(key, "a list element has no value");
+    out.push_back(FlowText(e));
+  }
+  YAML::Node seq = YAML::Clone(n);
+  seq.SetStyle(YAML::EmitterStyle::Flow);
+  out_[key] = seq;
+  return out;
 }
 
 void YamlMap::Finish() const {

@@ -46,6 +46,10 @@ class YamlMap {
   bool Has(const std::string& key) const;
   /// The value of `key` is a YAML list.
   bool IsList(const std::string& key) const;
+  /// The value of `key` is a scalar (a number or a string, e.g. a file name).
+  bool IsScalar(const std::string& key) const;
+  /// The keys of this mapping in file order (overrides cannot add keys).
+  std::vector<std::string> Keys() const;
 
   double Number(const std::string& key, double def, double min, double max, const std::string& unit = "");
   double RequiredNumber(const std::string& key, double min, double max, const std::string& unit = "");
@@ -62,6 +66,8 @@ class YamlMap {
   /// A list of numbers of any length (at least min_count).
   std::vector<double> NumberList(const std::string& key, const std::vector<double>& def, size_t min_count,
                                  double min, double max, const std::string& unit = "");
+  /// A list of strings (at least min_count).
+  std::vector<std::string> StringList(const std::string& key, size_t min_count = 1);
   /// A nested mapping (or an include). Absent: an empty mapping whose reads give defaults.
   YamlMap Map(const std::string& key);
   /// Like Map(key), but when the key is absent the mapping is read from `default_file` (a path as
@@ -71,6 +77,16 @@ class YamlMap {
   std::string Resolve(const std::string& relative) const;
   /// A list of mappings. Absent: empty.
   std::vector<YamlMap> MapList(const std::string& key);
+
+  /// The value of `key` as YAML text (a scalar, list or mapping, emitted in flow style), recorded as
+  /// read and copied into the resolved tree. Absent: Fail. (Campaigns pass such values on as
+  /// key-path overrides.)
+  std::string ValueText(const std::string& key);
+  /// The elements of the list `key`, each as YAML text (see ValueText); at least min_count.
+  std::vector<std::string> ValueTexts(const std::string& key, size_t min_count);
+  /// `file:line:col` of `key` in this mapping (of the mapping itself when absent), for errors found
+  /// after reading (a campaign value the scenario rejects).
+  std::string Location(const std::string& key) const;
 
   /// Reads every field of a FieldSpec table into `value` (defaults = current values of `value`).
   template <class T>

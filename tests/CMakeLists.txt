@@ -19,3 +19,8 @@ helisim_test_dir(sensors helisim_sensors)
 helisim_test_dir(sim helisim_sim)
 helisim_test_dir(tools helisim_cli helisim_opencv)
 add_dependencies(tools_tests helisim)  # the CLI tests run the built binary
+
+# The installed fdi package links into a project of its own (README "Using fdi/ in flight software").
+add_test(NAME fdi_package_find_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(fdi_package_find_package PROPERTIES TIMEOUT 300)

@@ -1,6 +1,7 @@
 // `helisim identify` and `helisim validate`: OKID/ERA models (or per-output banks) from CSV logs, and
 // their one-step / k-step fit and residual whiteness on fresh data.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <sstream>
 
 #include "fdi/errors.h"
+#include "fdi/arx.h"
 #include "fdi/identify.h"
 #include "fdi/io/log_table.h"
 #include "fdi/io/model_io.h"
@@ -36,7 +38,52 @@ struct IdentifyArgs {
   std::string plots;
   std::string realization = "era";
   double offset_window = 0.0;
+  std::string method = "okid";
+  std::string decimate = "1";
 };
+
+// --decimate: "N" for every output, or "name:N,name:N" per output (the others 1).
+std::vector<int> ParseDecimation(const std::string& spec, const std::vector<std::string>& outputs) {
+  std::vector<int> d(outputs.size(), 1);
+  auto number = [&](const std::string& text) {
+    try {
+      std::size_t used = 0;
+      const int v = std::stoi(text, &used);
+      if (used != text.size() || v < 1) throw std::invalid_argument("");
+      return v;
+    } catch (const std::exception&) {
+      throw fdi::OptionError("--decimate: '" + text + "' is not a positive integer (use N, or name:N,name:N)");
+    }
+  };
+  if (spec.find(':') == std::string::npos) {
+    std::fill(d.begin(), d.end(), number(spec));
+    return d;
+  }
+  for (const std::string& item : fdi::SplitNames(spec)) {
+    const auto colon = item.find(':');
+    if (colon == std::string::npos) throw fdi::OptionError("--decimate: '" + item + "' is not name:N");
+    const std::string name = item.substr(0, colon);
+    bool found = false;
+    for (std::size_t j = 0; j < outputs.size(); ++j)
+      if (outputs[j] == name) d[j] = number(item.substr(colon + 1)), found = true;
+    if (!found) throw fdi::OptionError("--decimate: '" + name + "' is not one of --outputs");
+  }
+  return d;
+}
+
+// Keeps every n-th sample (from the first used row).
+fdi::Experiment Decimated(const fdi::Experiment& e, int n) {
+  if (n == 1) return e;
+  const Eigen::Index cols = (e.u.cols() + n - 1) / n;
+  fdi::Experiment d;
+  d.u.resize(e.u.rows(), cols);
+  d.y.resize(e.y.rows(), cols);
+  for (Eigen::Index k = 0; k < cols; ++k) {
+    d.u.col(k) = e.u.col(k * n);
+    d.y.col(k) = e.y.col(k * n);
+  }
+  return d;
+}
 
 struct ValidateArgs {
   std::string model;
@@ -195,26 +242,66 @@ int RunIdentify(const IdentifyArgs& a) {
     samples += l.data.u.cols();
   }
 
+  if (a.method != "okid" && a.method != "arx")
+    throw fdi::OptionError("--method must be 'okid' or 'arx', got '" + a.method + "'");
+  const bool arx = a.method == "arx";
+  const std::vector<int> decim = ParseDecimation(a.decimate, outputs);
+  if (!a.per_output && std::any_of(decim.begin(), decim.end(), [&](int d) { return d != decim[0]; }))
+    throw fdi::OptionError("--decimate per output needs --per-output (one model runs at one rate)");
+  // each output at its own rate: one identification per distinct decimation factor
+  auto experiments = [&](int n, const std::vector<Eigen::Index>& rows) {
+    std::vector<fdi::Experiment> out;
+    for (const auto& e : data) {
+      fdi::Experiment sub{e.u, Eigen::MatrixXd(static_cast<Eigen::Index>(rows.size()), e.y.cols())};
+      for (std::size_t i = 0; i < rows.size(); ++i) sub.y.row(static_cast<Eigen::Index>(i)) = e.y.row(rows[i]);
+      out.push_back(Decimated(sub, n));
+    }
+    return out;
+  };
   fdi::Bank bank;
   std::vector<fdi::OkidResult> details;
   if (a.per_output) {
-    bank = fdi::IdentifyBank(data, dt, inputs, outputs, opt, sources, &details);
+    bank.models.resize(outputs.size());
+    details.resize(outputs.size());
+    for (std::size_t j = 0; j < outputs.size(); ++j) {
+      const std::vector<fdi::Experiment> ex = experiments(decim[j], {static_cast<Eigen::Index>(j)});
+      if (arx) {
+        bank.models[j] = fdi::IdentifyArxModel(ex, dt * decim[j], inputs, {outputs[j]}, opt, sources);
+      } else {
+        bank.models[j] = fdi::IdentifyModel(ex, dt * decim[j], inputs, {outputs[j]}, opt, sources, &details[j]);
+      }
+    }
     fdi::WriteBankFile(bank, a.out);
   } else {
     details.resize(1);
-    bank.models.push_back(fdi::IdentifyModel(data, dt, inputs, outputs, opt, sources, &details[0]));
+    std::vector<Eigen::Index> all;
+    for (std::size_t j = 0; j < outputs.size(); ++j) all.push_back(static_cast<Eigen::Index>(j));
+    const std::vector<fdi::Experiment> ex = experiments(decim[0], all);
+    bank.models.push_back(arx ? fdi::IdentifyArxModel(ex, dt * decim[0], inputs, outputs, opt, sources)
+                              : fdi::IdentifyModel(ex, dt * decim[0], inputs, outputs, opt, sources, &details[0]));
     fdi::WriteModelFile(bank.models[0], a.out);
   }
 
   std::ostream& os = std::cout;
-  os << "helisim identify: OKID with " << (a.realization == "era" ? "ERA" : "ERA-DC") << ", p = " << a.markov
+  if (arx)
+    os << "helisim identify: ARX by least squares (the observer Markov parameters without the realization), p = "
+       << a.markov;
+  else
+    os << "helisim identify: OKID with " << (a.realization == "era" ? "ERA" : "ERA-DC") << ", p = " << a.markov;
+  os
      << ", " << logs.size() << " experiment(s), " << samples << " samples, dt = " << dt << " s\n";
   for (const auto& s : sources) os << "  log " << s.file << ": t = " << s.from_s << " .. " << s.to_s << " s\n";
   for (std::size_t k = 0; k < bank.models.size(); ++k) {
     const auto& m = bank.models[k];
     const auto& d = details[k];
+    if (arx) {
+      os << (a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model")) << ": ARX order " << a.markov
+         << " (state dimension " << m.order << "), dt = " << m.dt << " s\n";
+      continue;
+    }
     os << (a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model")) << ": order " << m.order
-       << (a.order == "auto" ? " (largest gap of the Hankel singular values)" : " (given)") << ", regression rank "
+       << (a.order == "auto" ? " (largest gap of the Hankel singular values)" : " (given)") << ", dt = " << m.dt
+       << " s, regression rank "
        << d.observer_markov.regression_rank << " of " << d.observer_markov.regression_size << ", observer |eig| max "
        << std::setprecision(4) << (m.A - m.K * m.C).eigenvalues().cwiseAbs().maxCoeff() << std::setprecision(6)
        << "\n";
@@ -247,7 +334,9 @@ int RunIdentify(const IdentifyArgs& a) {
       fdi::Experiment e0{logs.front().data.u, a.per_output ? Eigen::MatrixXd(logs.front().data.y.row(
                                                                    static_cast<Eigen::Index>(&m - &bank.models[0])))
                                                            : logs.front().data.y};
-      SavePredictionPlot(m, e0, logs.front().t, "one-step prediction on " + logs.front().source.file, p);
+      const int n = decim[a.per_output ? static_cast<std::size_t>(&m - &bank.models[0]) : 0];
+      Eigen::RowVectorXd t0(Decimated({logs.front().t, logs.front().t}, n).u);
+      SavePredictionPlot(m, Decimated(e0, n), t0, "one-step prediction on " + logs.front().source.file, p);
       os << "wrote " << p << "\n";
     }
   }
@@ -353,6 +442,11 @@ void RegisterIdentify(CLI::App& app, int& exit_code) {
   CLI::Option* f = cmd->add_option("--from", args->from, "first time used from each log (s)");
   CLI::Option* t = cmd->add_option("--to", args->to, "last time used from each log (s)");
   cmd->add_flag("--per-output", args->per_output, "write a bank: one model per output, driven by all inputs");
+  cmd->add_option("--method", args->method,
+                  "okid (default) or arx: the ARX baseline of the seed paper's Table 5 (least squares, no realization)");
+  cmd->add_option("--decimate", args->decimate,
+                  "keep every N-th row: N for all outputs, or name:N,... per output with --per-output (e.g. "
+                  "gps_x:10,mag_x:2 for sensors slower than the log; the model's dt becomes N dt)");
   cmd->add_option("--out", args->out, "model (or bank) YAML file to write")->required();
   cmd->add_option("--plots", args->plots, "directory for PNG plots");
   cmd->add_option("--realization", args->realization, "era (default) or era-dc");

@@ -12,6 +12,8 @@
 #include "sim/run.h"
 #include "sim/scenario.h"
 #include "sim/summary.h"
+#include "tools/fdi_plots.h"
+#include "tools/cli_util.h"
 #include "tools/commands.h"
 #include "tools/run_plots.h"
 
@@ -38,24 +40,6 @@ sim::ScenarioOverrides OverridesOf(const RunArgs& a) {
   if (a.seed >= 0) o.seed = static_cast<uint64_t>(a.seed);
   if (a.duration > 0) o.duration = a.duration;
   return o;
-}
-
-void PrepareOutDir(const std::string& dir, bool force) {
-  std::error_code ec;
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw sim::OutputError(dir + ": exists and is not a directory");
-    if (!fs::is_empty(dir, ec) && !force)
-      throw sim::UsageError(dir + ": directory exists and is not empty (use --force to write into it)");
-    if (force) {
-      for (const char* f : {"log.csv", "summary.json", "events.csv", "scenario.resolved.yaml", "inputs.png",
-                            "velocities.png", "attitude.png", "position.png", "sensors_imu.png", "sensors_mag.png",
-                            "sensors_gps.png", "sensors_other.png", "navigation.png"})
-        fs::remove(fs::path(dir) / f, ec);
-    }
-  } else {
-    fs::create_directories(dir, ec);
-    if (ec) throw sim::OutputError(dir + ": cannot create directory: " + ec.message());
-  }
 }
 
 int DoRun(const RunArgs& a) {
@@ -88,6 +72,12 @@ int DoRun(const RunArgs& a) {
   sim::WriteFileAtomic(a.out + "/events.csv", sim::EventsCsv(r));
   std::vector<std::string> plots;
   if (!a.no_plots) plots = WriteRunPlots(sc, memory, a.out);
+  if (!a.no_plots && r.fdi) {
+    const fdi::FdiMonitor probe(sc.fdi.bank, sc.fdi.monitor, sc.dt());
+    const auto more = WriteFdiPlots(memory, probe.residual_channels(), sc.fdi.monitor.thresholds, r.faults, r.false_alarms,
+                                    a.out, " - " + sc.name + " (seed " + std::to_string(sc.seed) + ")");
+    plots.insert(plots.end(), more.begin(), more.end());
+  }
 
   std::printf("status: %s at t = %.2f s (%s)\n", sim::RunStatusName(r.status).c_str(), r.status_time,
               r.status_reason.c_str());
@@ -95,6 +85,7 @@ int DoRun(const RunArgs& a) {
               r.duration_flown, r.wall_s, r.real_time_factor(), sim::IntegratorMethodName(sc.integrator.method).c_str(),
               r.integrator.steps, r.integrator.rhs_evals, r.integrator.restarts);
   if (!r.nav_stats.empty()) std::printf("navigation updates accepted/received: %s\n", r.nav_stats.c_str());
+  if (r.fdi) PrintFdiReport(r.faults, r.false_alarms);
   std::printf("outputs in %s/: scenario.resolved.yaml, summary.json, events.csv%s", a.out.c_str(), a.no_log ? "" : ", log.csv");
   for (const auto& p : plots) std::printf(", %s", fs::path(p).filename().c_str());
   std::printf("\n");
@@ -132,13 +123,14 @@ int DoBench(const RunArgs& a, int repeat) {
               sim::IntegratorMethodName(sc.integrator.method).c_str(), last.integrator.steps / ticks,
               last.integrator.rhs_evals / ticks, last.integrator.error_test_failures / ticks);
   const auto& st = last.stage;
-  const double total = st.sensors + st.navigation + st.control + st.wind + st.integrate + st.log + st.other;
+  const double total = st.sensors + st.navigation + st.fdi + st.control + st.wind + st.integrate + st.log + st.other;
   auto line = [&](const char* name, double s) {
     std::printf("  %-10s %8.3f us/tick  %5.1f %%\n", name, 1e6 * s / ticks, total > 0 ? 100.0 * s / total : 0.0);
   };
   std::printf("per tick (profiled run, %.0f x real time):\n", best_rtf);
   line("sensors", st.sensors);
   line("navigation", st.navigation);
+  if (last.fdi) line("fdi", st.fdi);
   line("control", st.control);
   line("wind", st.wind);
   line("integrate", st.integrate);

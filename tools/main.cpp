@@ -20,6 +20,11 @@ int main(int argc, char** argv) {
   helisim::tools::RegisterCheck(app, exit_code);
   helisim::tools::RegisterIdentify(app, exit_code);
   helisim::tools::RegisterValidate(app, exit_code);
+  helisim::tools::RegisterFdi(app, exit_code);
+  helisim::tools::RegisterCalibrate(app, exit_code);
+  helisim::tools::RegisterImport(app, exit_code);
+  helisim::tools::RegisterCampaign(app, exit_code);
+  helisim::tools::RegisterBaseline(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -33,6 +38,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const helisim::sim::UsageError& e) {
     std::fprintf(stderr, "helisim: error: %s\n", e.what());
+    return 2;
+  } catch (const helisim::fdi::IdentificationError& e) {
+    std::fprintf(stderr, "helisim: cannot identify or design from these data: %s\n", e.what());
     return 2;
   } catch (const helisim::sim::SetupError& e) {
     std::fprintf(stderr, "helisim: cannot set up the run: %s\n", e.what());

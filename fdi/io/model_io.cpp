@@ -65,6 +65,12 @@ void EmitModel(YAML::Emitter& out, const StateSpaceModel& m) {
     out << YAML::Key << name << YAML::Value;
     EmitVector(out, *v);
   }
+  out << YAML::Key << "method" << YAML::Value << m.method;
+  out << YAML::Key << "innovation_covariance" << YAML::Value;
+  if (m.innovation_covariance.size() == 0)
+    out << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
+  else
+    EmitMatrix(out, m.innovation_covariance);
   out << YAML::Key << "fit" << YAML::Value << YAML::Block << YAML::BeginSeq;
   for (std::size_t i = 0; i < m.fit.size(); ++i) {
     out << YAML::Flow << YAML::BeginMap;
@@ -117,9 +123,11 @@ class Reader {
     throw ModelFileError(os.str());
   }
 
-  void CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& keys) const {
+  void CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& keys,
+                 const std::vector<std::string>& optional = {}) const {
     if (!map.IsMap()) Fail(map, path, "expected a mapping");
     std::set<std::string> allowed(keys.begin(), keys.end());
+    allowed.insert(optional.begin(), optional.end());
     for (const auto& kv : map) {
       const std::string k = kv.first.as<std::string>();
       if (!allowed.count(k)) Fail(kv.first, Join(path, k), "unknown key");
@@ -197,7 +205,8 @@ class Reader {
     CheckKeys(node, path,
               {"format_version", "dt", "inputs", "outputs", "order", "markov_parameters", "A", "B", "C", "D", "K",
                "observer", "input_offset", "output_offset", "input_scale", "output_scale", "output_max_deviation",
-               "hankel_singular_values", "fit", "source"});
+               "hankel_singular_values", "fit", "source"},
+              {"method", "innovation_covariance"});
     StateSpaceModel m;
     auto at = [&](const char* k) { return Join(path, k); };
     m.format_version = Int(node["format_version"], at("format_version"));
@@ -233,6 +242,26 @@ class Reader {
     m.output_scale = Vector(node["output_scale"], at("output_scale"), no);
     m.output_max_deviation = Vector(node["output_max_deviation"], at("output_max_deviation"), no);
     m.hankel_singular_values = Vector(node["hankel_singular_values"], at("hankel_singular_values"), -1);
+    if (node["method"]) {
+      m.method = String(node["method"], at("method"));
+      // kalman_error_<percent>: the Kalman baseline with its parameters off by that much
+      const bool kalman_error = m.method.rfind("kalman_error_", 0) == 0 && m.method.size() > 13 &&
+                                m.method.find_first_not_of("0123456789", 13) == std::string::npos;
+      if (m.method != "okid" && m.method != "arx" && m.method != "kalman" && !kalman_error)
+        Fail(node["method"], at("method"), "'" + m.method + "' is not one of okid, arx, kalman, kalman_error_<percent>");
+    }
+    if (node["innovation_covariance"]) {
+      const YAML::Node ic = node["innovation_covariance"];
+      if (!ic.IsSequence()) Fail(ic, at("innovation_covariance"), "expected a list of rows");
+      if (ic.size() != 0) {
+        m.innovation_covariance = Matrix(ic, at("innovation_covariance"), no, no);
+        for (Eigen::Index i = 0; i < no; ++i)
+          if (!(m.innovation_covariance(i, i) >= 0.0) || !std::isfinite(m.innovation_covariance(i, i)))
+            Fail(ic, at("innovation_covariance"), "diagonal entries must be finite and >= 0");
+        if (!m.innovation_covariance.allFinite())
+          Fail(ic, at("innovation_covariance"), "entries must be finite");
+      }
+    }
     const YAML::Node fit = node["fit"];
     if (!fit.IsSequence()) Fail(fit, at("fit"), "expected a list");
     if (fit.size() != 0 && static_cast<Eigen::Index>(fit.size()) != no)

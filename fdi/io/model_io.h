@@ -21,10 +21,13 @@
 ///   observer: "x[k+1] = A x[k] + B u[k] + K (y[k] - C x[k] - D u[k])"
 ///   input_offset, output_offset, input_scale, output_scale, output_max_deviation: [...]
 ///   hankel_singular_values: [...]
+///   method: okid                  # optional (default okid): okid | arx | kalman
+///   innovation_covariance: [[...], ...]  # optional (default empty): q rows of q, scaled units, or []
 ///   fit: [{output: gyro_x, one_step_vaf: 99.2, k10_vaf: 95.1, k50_vaf: 80.3}]   # percent, .nan allowed
 ///   source: [{file: a.csv, from: 0, to: 60}]                                       # s
 /// The matrices act on (raw - offset) / scale (see fdi/model.h). `fit`, `source` and
-/// `hankel_singular_values` may be empty lists; all keys are required.
+/// `hankel_singular_values` may be empty lists; all keys but `method` and
+/// `innovation_covariance` are required (files written before they existed still read).
 /// Bank file: format_version: 1, models: [ <model map>, ... ].
 
 #include <string>

@@ -1,0 +1,126 @@
+// Cost of FdiMonitor::Step per sample, what an onboard computer pays at every control tick:
+// a 12-channel dedicated bank of realistic orders (2-18, as OKID gives with p = 20), the global
+// chi-square model and the generalized scheme (12 observers on an 18-state model), with each detector.
+// Models are random with a stable observer (fixed seed); the data are noise.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+
+#include "fdi/monitor.h"
+
+namespace {
+
+using namespace helisim::fdi;
+
+class Gauss {
+ public:
+  explicit Gauss(std::uint64_t seed) : e_(seed) {}
+  double operator()() {
+    const double u1 = (static_cast<double>(e_() >> 11) + 1.0) * 0x1.0p-53;
+    const double u2 = static_cast<double>(e_() >> 11) * 0x1.0p-53;
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+  Eigen::MatrixXd Matrix(Eigen::Index r, Eigen::Index c) {
+    Eigen::MatrixXd M(r, c);
+    for (Eigen::Index i = 0; i < M.size(); ++i) M.data()[i] = (*this)();
+    return M;
+  }
+
+ private:
+  std::mt19937_64 e_;
+};
+
+constexpr int kInputs = 4, kOutputs = 12;
+constexpr double kDt = 0.01;
+
+std::vector<std::string> Names(const char* prefix, int n) {
+  std::vector<std::string> v;
+  for (int i = 0; i < n; ++i) v.push_back(prefix + std::to_string(i));
+  return v;
+}
+
+// Random model with A - K C of spectral radius 0.9.
+StateSpaceModel RandomModel(int n, const std::vector<std::string>& outputs, Gauss& g) {
+  const int q = static_cast<int>(outputs.size());
+  StateSpaceModel m;
+  m.dt = kDt;
+  m.inputs = Names("u", kInputs);
+  m.outputs = outputs;
+  m.order = n;
+  m.markov_parameters = 20;
+  Eigen::MatrixXd F = g.Matrix(n, n);
+  F *= 0.9 / F.eigenvalues().cwiseAbs().maxCoeff();
+  m.C = g.Matrix(q, n);
+  m.K = 0.1 * g.Matrix(n, q);
+  m.A = F + m.K * m.C;
+  m.B = g.Matrix(n, kInputs);
+  m.D = Eigen::MatrixXd::Zero(q, kInputs);
+  m.input_offset = Eigen::VectorXd::Zero(kInputs);
+  m.input_scale = Eigen::VectorXd::Ones(kInputs);
+  m.output_offset = Eigen::VectorXd::Zero(q);
+  m.output_scale = Eigen::VectorXd::Ones(q);
+  m.output_max_deviation = Eigen::VectorXd::Ones(q);
+  const Eigen::MatrixXd W = g.Matrix(q, q);
+  m.innovation_covariance = 0.1 * W * W.transpose() + Eigen::MatrixXd::Identity(q, q);
+  return m;
+}
+
+Bank DedicatedBank() {
+  Gauss g(7);
+  const int orders[kOutputs] = {2, 4, 6, 8, 10, 12, 14, 16, 18, 6, 10, 18};  // mean 10.3
+  Bank b;
+  const auto outs = Names("y", kOutputs);
+  for (int j = 0; j < kOutputs; ++j) b.models.push_back(RandomModel(orders[j], {outs[j]}, g));
+  return b;
+}
+
+Bank FullModelBank() {
+  Gauss g(8);
+  Bank b;
+  b.models.push_back(RandomModel(18, Names("y", kOutputs), g));
+  return b;
+}
+
+void RunStep(benchmark::State& state, const Bank& bank, BankStructure structure) {
+  MonitorConfig cfg;
+  cfg.structure = structure;
+  cfg.detector.type = static_cast<DetectorType>(state.range(0));
+  cfg.detector.glr_window = 50;
+  cfg.warmup_s = 0.0;
+  FdiMonitor probe(bank, cfg, kDt);
+  for (const auto& c : probe.residual_channels()) cfg.thresholds.push_back({c, 1e9, 1.0, 1.0});
+  FdiMonitor mon(bank, cfg, kDt);
+  Gauss g(9);
+  constexpr int kRecord = 1024;
+  const Eigen::MatrixXd U = g.Matrix(kInputs, kRecord), Y = g.Matrix(kOutputs, kRecord);
+  const EnvelopeSample env{};
+  long k = 0;
+  for (auto _ : state) {
+    mon.Step(U.col(k % kRecord), Y.col(k % kRecord), env);
+    benchmark::DoNotOptimize(mon.persistent_statistic().data());
+    ++k;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(DetectorTypeName(cfg.detector.type));
+}
+
+void BM_DedicatedBank12(benchmark::State& state) {
+  static const Bank bank = DedicatedBank();
+  RunStep(state, bank, BankStructure::kDedicated);
+}
+void BM_Global18(benchmark::State& state) {
+  static const Bank bank = FullModelBank();
+  RunStep(state, bank, BankStructure::kGlobal);
+}
+void BM_Generalized12x18(benchmark::State& state) {
+  static const Bank bank = FullModelBank();
+  RunStep(state, bank, BankStructure::kGeneralized);
+}
+
+BENCHMARK(BM_DedicatedBank12)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_Global18)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_Generalized12x18)->Arg(0)->Arg(1)->Arg(2);
+
+}  // namespace

@@ -1,0 +1,42 @@
+// Import of a RflyMAD ULog (2.6 MB) to CSV: the reader alone, and read + map + resample + CSV.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "fdi/io/log_import.h"
+#include "fdi/io/ulog.h"
+
+namespace {
+
+const std::string kLog = std::string(HELISIM_SOURCE_DIR) + "/../shared/data/rflymad-hil/TestCase_3_2000000002.ulg";
+
+void BM_ReadULog(benchmark::State& st) {
+  if (!std::filesystem::exists(kLog)) {
+    st.SkipWithError("shipped log absent");
+    return;
+  }
+  for (auto _ : st) {
+    helisim::fdi::ulog::ULogVisitor v;
+    benchmark::DoNotOptimize(helisim::fdi::ulog::ReadULogFile(kLog, v).data_messages);
+  }
+}
+BENCHMARK(BM_ReadULog)->Unit(benchmark::kMillisecond);
+
+void BM_ImportToCsv(benchmark::State& st) {
+  if (!std::filesystem::exists(kLog)) {
+    st.SkipWithError("shipped log absent");
+    return;
+  }
+  const auto maps = helisim::fdi::ReadLogMapDir(std::string(HELISIM_SOURCE_DIR) + "/scenarios/maps");
+  for (auto _ : st) {
+    const auto log = helisim::fdi::ReadLog(kLog, maps);
+    const auto r = helisim::fdi::Resample(log, helisim::fdi::SelectMap(maps, log, false), {});
+    std::ostringstream os;
+    helisim::fdi::WriteImportCsv(r, os);
+    benchmark::DoNotOptimize(os.str().size());
+  }
+}
+BENCHMARK(BM_ImportToCsv)->Unit(benchmark::kMillisecond);
+
+}  // namespace

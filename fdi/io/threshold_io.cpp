@@ -1,0 +1,223 @@
+#include "fdi/io/threshold_io.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include "fdi/io/model_io.h"
+
+namespace helisim::fdi {
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string origin) : origin_(std::move(origin)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& path, const std::string& msg) const {
+    std::ostringstream os;
+    os << origin_;
+    if (node.IsDefined() && node.Mark().line >= 0) os << ":" << node.Mark().line + 1 << ":" << node.Mark().column + 1;
+    os << ": " << (path.empty() ? "" : "'" + path + "': ") << msg;
+    throw ThresholdFileError(os.str());
+  }
+
+  void CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& keys,
+                 const std::vector<std::string>& optional = {}) const {
+    if (!map.IsMap()) Fail(map, path, "expected a mapping");
+    std::set<std::string> allowed(keys.begin(), keys.end());
+    allowed.insert(optional.begin(), optional.end());
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) Fail(kv.first, Join(path, k), "unknown key");
+    }
+    for (const auto& k : keys)
+      if (!map[k]) Fail(map, Join(path, k), "missing required key");
+  }
+
+  static std::string Join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+
+  double Double(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) Fail(n, path, "expected a number");
+    const std::string s = n.Scalar();
+    if (s == ".nan" || s == ".NaN" || s == ".NAN") return std::nan("");
+    if (s == ".inf" || s == ".Inf" || s == "+.inf") return HUGE_VAL;
+    if (s == "-.inf" || s == "-.Inf") return -HUGE_VAL;
+    double v = 0.0;
+    const char* b = s.data();
+    const char* e = s.data() + s.size();
+    if (!s.empty() && *b == '+') ++b;
+    const auto res = std::from_chars(b, e, v);
+    if (res.ec != std::errc() || res.ptr != e) Fail(n, path, "'" + s + "' is not a number");
+    return v;
+  }
+
+  long Long(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) Fail(n, path, "expected an integer");
+    const std::string s = n.Scalar();
+    long v = 0;
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (res.ec != std::errc() || res.ptr != s.data() + s.size()) Fail(n, path, "'" + s + "' is not an integer");
+    return v;
+  }
+
+  std::string String(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) Fail(n, path, "expected a string");
+    return n.Scalar();
+  }
+
+  // value must satisfy ok(v), else "must be <what>"
+  template <class F>
+  double Checked(const YAML::Node& n, const std::string& path, F ok, const char* what) const {
+    const double v = Double(n, path);
+    if (!ok(v)) Fail(n, path, std::string("must be ") + what);
+    return v;
+  }
+
+ private:
+  std::string origin_;
+};
+
+bool Finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+std::string ThresholdsToYaml(const CalibrationReport& report, const MonitorConfig& config) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "format_version" << YAML::Value << kThresholdFormatVersion;
+  out << YAML::Key << "structure" << YAML::Value << BankStructureName(config.structure);
+  out << YAML::Key << "detector" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "type" << YAML::Value << DetectorTypeName(config.detector.type);
+  out << YAML::Key << "persistence" << YAML::Value << config.detector.persistence;
+  out << YAML::Key << "cusum_drift" << YAML::Value << FormatDouble(config.detector.cusum_drift);
+  out << YAML::Key << "glr_window" << YAML::Value << config.detector.glr_window;
+  out << YAML::EndMap;
+  out << YAML::Key << "false_alarms_per_hour" << YAML::Value << FormatDouble(report.options.false_alarms_per_hour);
+  out << YAML::Key << "margin" << YAML::Value << FormatDouble(report.options.margin);
+  out << YAML::Key << "min_tail_events" << YAML::Value << FormatDouble(report.options.min_tail_events);
+  out << YAML::Key << "hours" << YAML::Value << FormatDouble(report.hours);
+  out << YAML::Key << "runs" << YAML::Value << report.runs;
+  out << YAML::Key << "channels" << YAML::Value << YAML::Block << YAML::BeginSeq;
+  for (const auto& c : report.channels) {
+    out << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "channel" << YAML::Value << YAML::DoubleQuoted << c.channel;
+    out << YAML::Key << "threshold" << YAML::Value << FormatDouble(c.threshold);
+    out << YAML::Key << "level" << YAML::Value << FormatDouble(c.level);
+    out << YAML::Key << "method" << YAML::Value << c.method;
+    out << YAML::Key << "mean" << YAML::Value << FormatDouble(c.mean);
+    out << YAML::Key << "stddev" << YAML::Value << FormatDouble(c.stddev);
+    out << YAML::Key << "max_statistic" << YAML::Value << FormatDouble(c.max_statistic);
+    out << YAML::Key << "crossings_at_threshold" << YAML::Value << c.crossings_at_threshold;
+    out << YAML::Key << "expected_per_hour" << YAML::Value << FormatDouble(c.expected_per_hour);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+void WriteThresholdFile(const std::string& path, const CalibrationReport& report, const MonitorConfig& config) {
+  const std::string text = ThresholdsToYaml(report, config);
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw ThresholdFileError(path + ": cannot open for writing");
+  f << text;
+  if (!f) throw ThresholdFileError(path + ": write failed");
+}
+
+ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ThresholdFileError(origin + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                             ": YAML syntax error: " + e.msg);
+  }
+  Reader r(origin);
+  r.CheckKeys(root, "",
+              {"format_version", "structure", "detector", "false_alarms_per_hour", "margin", "hours", "runs",
+               "channels"},
+              {"min_tail_events"});
+  ThresholdFile f;
+  const long version = r.Long(root["format_version"], "format_version");
+  if (version != kThresholdFormatVersion)
+    r.Fail(root["format_version"], "format_version",
+           "version " + std::to_string(version) + " not supported (expected " +
+               std::to_string(kThresholdFormatVersion) + ")");
+  try {
+    f.structure = ParseBankStructure(r.String(root["structure"], "structure"));
+  } catch (const MonitorConfigError& e) {
+    r.Fail(root["structure"], "structure", e.what());
+  }
+  const YAML::Node det = root["detector"];
+  r.CheckKeys(det, "detector", {"type", "persistence", "cusum_drift", "glr_window"});
+  try {
+    f.detector.type = ParseDetectorType(r.String(det["type"], "detector.type"));
+  } catch (const MonitorConfigError& e) {
+    r.Fail(det["type"], "detector.type", e.what());
+  }
+  const long pers = r.Long(det["persistence"], "detector.persistence");
+  if (pers < 1 || pers > 1000000) r.Fail(det["persistence"], "detector.persistence", "must be >= 1");
+  f.detector.persistence = static_cast<int>(pers);
+  f.detector.cusum_drift = r.Checked(det["cusum_drift"], "detector.cusum_drift",
+                                     [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
+  const long win = r.Long(det["glr_window"], "detector.glr_window");
+  if (win < 1 || win > 1000000) r.Fail(det["glr_window"], "detector.glr_window", "must be >= 1");
+  f.detector.glr_window = static_cast<int>(win);
+
+  CalibrationReport& rep = f.report;
+  rep.options.false_alarms_per_hour = r.Checked(root["false_alarms_per_hour"], "false_alarms_per_hour",
+                                                [](double v) { return v > 0.0 && Finite(v); }, "finite and > 0");
+  rep.options.margin =
+      r.Checked(root["margin"], "margin", [](double v) { return v >= 1.0 && Finite(v); }, "finite and >= 1");
+  if (root["min_tail_events"])
+    rep.options.min_tail_events = r.Checked(root["min_tail_events"], "min_tail_events",
+                                            [](double v) { return v > 0.0 && Finite(v); }, "finite and > 0");
+  rep.hours = r.Checked(root["hours"], "hours", [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
+  rep.runs = r.Long(root["runs"], "runs");
+  if (rep.runs < 0) r.Fail(root["runs"], "runs", "must be >= 0");
+
+  const YAML::Node chans = root["channels"];
+  if (!chans.IsSequence() || chans.size() == 0) r.Fail(chans, "channels", "expected a non-empty list of channels");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < chans.size(); ++i) {
+    const std::string p = "channels[" + std::to_string(i) + "]";
+    const YAML::Node c = chans[i];
+    r.CheckKeys(c, p,
+                {"channel", "threshold", "level", "method", "mean", "stddev", "max_statistic",
+                 "crossings_at_threshold", "expected_per_hour"});
+    ChannelCalibration cc;
+    cc.channel = r.String(c["channel"], p + ".channel");
+    if (cc.channel.empty()) r.Fail(c["channel"], p + ".channel", "must not be empty");
+    if (!seen.insert(cc.channel).second) r.Fail(c["channel"], p + ".channel", "channel '" + cc.channel + "' appears twice");
+    cc.threshold = r.Checked(c["threshold"], p + ".threshold", [](double v) { return v > 0.0; }, "> 0");
+    cc.level = r.Checked(c["level"], p + ".level", [](double v) { return v >= 0.0; }, ">= 0");
+    cc.method = r.String(c["method"], p + ".method");
+    if (cc.method != "empirical" && cc.method != "tail")
+      r.Fail(c["method"], p + ".method", "'" + cc.method + "' is not one of empirical, tail");
+    cc.mean = r.Checked(c["mean"], p + ".mean", Finite, "finite");
+    cc.stddev = r.Checked(c["stddev"], p + ".stddev", [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
+    cc.max_statistic = r.Checked(c["max_statistic"], p + ".max_statistic", [](double v) { return !std::isnan(v); },
+                                 "a number");
+    cc.crossings_at_threshold = r.Long(c["crossings_at_threshold"], p + ".crossings_at_threshold");
+    if (cc.crossings_at_threshold < 0) r.Fail(c["crossings_at_threshold"], p + ".crossings_at_threshold", "must be >= 0");
+    cc.expected_per_hour = r.Checked(c["expected_per_hour"], p + ".expected_per_hour",
+                                     [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
+    rep.channels.push_back(cc);
+  }
+  f.thresholds = ThresholdCalibrator::Thresholds(rep);
+  return f;
+}
+
+ThresholdFile ReadThresholdFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ThresholdFileError(path + ": cannot open the thresholds file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ThresholdsFromYaml(ss.str(), path);
+}
+
+}  // namespace helisim::fdi

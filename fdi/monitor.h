@@ -1,0 +1,228 @@
+#pragma once
+/// \file
+/// The FDI monitor: a bank of observers, their residuals, the detectors and the identification
+/// envelope, stepped one sample at a time on any input/output stream (a simulated loop or a recorded
+/// flight log). Eigen only.
+///
+/// One sample k (time t_k = k * sample_dt from the first Step):
+///   1. every observer whose period divides this sample (model.dt = n * sample_dt, k % n == 0) forms its
+///      one-step prediction y^[k | k-1] and then takes u[k] (the input in force when y[k] was taken)
+///      and y[k] into its state;
+///   2. each residual (seed paper eq. 4.1) R_k = sum_i m_i (c_i - c^_i)^2 over its outputs, optionally
+///      smoothed by a moving average of `smoothing` samples;
+///   3. its detector turns R_k into a statistic s_k (threshold: s = R; CUSUM and GLR on the
+///      standardized z = (R - mean) / stddev), and the persistent statistic
+///      s~_k = min(s_{k-P+1}, ..., s_k) (P = persistence): a detection is s~_k > threshold;
+///   4. the envelope logic: a detection inside the identification envelope raises an alarm (level 2);
+///      outside it only a warning (level 1), which is confirmed (level 2, event "fdi_confirmation")
+///      if the detection still holds at the first sample back inside, or withdrawn
+///      ("fdi_warning_cleared") if it ends before; an alarm clears ("fdi_clear") once s~ stayed at or
+///      below the threshold for clear_s seconds (then the detector restarts from zero).
+/// Nothing is declared before warmup_s (the observers start at x = 0).
+///
+/// Details the steps above leave open (decided here):
+/// - A residual (its smoothing, detector and persistence) advances only at the samples where one of
+///   the observers it uses stepped, and holds its values in between; `smoothing` and P count residual
+///   samples. Each term uses the error y - y^ formed when its observer last stepped.
+/// - The detectors start at the first sample after the warm-up (samples k with k * sample_dt <
+///   warmup_s): statistic() and persistent_statistic() are NaN before; residual() is always reported.
+///   s~ is NaN until P statistics have been seen (after the warm-up and after every restart).
+/// - Envelope: a limit is violated when the value exceeds it (value == limit is inside); the vehicle
+///   is taken to be inside before the first sample (so an outside first sample gives envelope_exit at
+///   sample 0); with the envelope enabled a non-finite EnvelopeSample field throws InputError.
+/// - Clearing: the alarm clears at the sample where s~ has been at or below the threshold for
+///   ceil(clear_s / sample_dt) consecutive samples (clear_s = 0: at the first such sample).
+/// - A threshold of +inf is accepted (never declares): the second pass of a CUSUM/GLR calibration,
+///   which needs the mean and stddev of R from a first pass.
+/// - kDedicated also accepts multi-output models, provided every output is produced by exactly one
+///   model; a residual may weigh outputs of several models.
+/// - kGlobal: the residual channel is "global" unless config.residuals names one (exactly one spec;
+///   outputs empty means all; no weights); without an innovation_covariance S is diagonal,
+///   S_jj = 1 / (DefaultWeight scale_j^2).
+/// - kGeneralized: residual channels must be output names; a spec's outputs default to all but its
+///   channel and may not include it; default weights are DefaultWeight of the full model; the alarm
+///   logic runs on the declaration (every other residual detects, this one does not); an alarm's
+///   clearing restarts every residual's detector; prediction() of output j is observer j's (the
+///   virtual sensor).
+///
+/// Structures (MonitorConfig::structure):
+/// - kDedicated (the seed paper's Figure 2): one model per output, each driven by all inputs and its
+///   own output; residual j sees only sensor j, so several simultaneous faults are isolated.
+/// - kGlobal: one model on all outputs; one residual, the innovation chi-square e' S^-1 e (S the
+///   model's innovation covariance); it detects, and names the output with the largest normalized
+///   error e_j^2 / S_jj as the faulty channel.
+/// - kGeneralized: from one model on all outputs, q observers, observer j on every output but j (its
+///   gain the Kalman gain of the model's innovation form without output j); residual j weighs the
+///   outputs observer j uses; channel j is declared when every residual but j's detects and j's does
+///   not (one fault at a time).
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fdi/errors.h"
+#include "fdi/model.h"
+
+namespace helisim::fdi {
+
+/// A monitor configuration is inconsistent with its bank (unknown output in a residual, a missing
+/// threshold, a model period that is not a whole number of samples, ...).
+struct MonitorConfigError : InputError {
+  using InputError::InputError;
+};
+
+enum class BankStructure { kDedicated, kGlobal, kGeneralized };
+enum class DetectorType { kThreshold, kCusum, kGlr };
+
+/// "dedicated" | "global" | "generalized"; "threshold" | "cusum" | "glr". Parse* throw
+/// MonitorConfigError for an unknown name.
+std::string BankStructureName(BankStructure s);
+BankStructure ParseBankStructure(const std::string& name);
+std::string DetectorTypeName(DetectorType t);
+DetectorType ParseDetectorType(const std::string& name);
+
+struct DetectorParams {
+  DetectorType type = DetectorType::kThreshold;
+  int persistence = 1;       ///< P >= 1: consecutive samples the statistic must exceed the threshold
+  double cusum_drift = 0.5;  ///< k of the two-sided Page CUSUM (standardized units)
+  int glr_window = 50;       ///< M >= 1: GLR window (samples)
+};
+
+/// One residual (eq. 4.1). Its name is the channel it isolates (alarm_<channel> in a log).
+struct ResidualSpec {
+  std::string channel;
+  std::vector<std::string> outputs;  ///< the outputs c_i it weighs; empty: {channel}
+  std::vector<double> weights;       ///< m_i, one per output; empty: DefaultWeight of each
+  int smoothing = 1;                 ///< moving-average window (samples of this residual), >= 1
+  /// The frozen-sensor signature: R_k is replaced by 1 / (moving average of R over `smoothing`
+  /// samples), so that a detection means the prediction error collapsed. A sensor stuck at its last
+  /// value, or scaled down, is predicted too well by its own observer (which follows its sensor):
+  /// its error energy drops instead of rising. Name such a residual "<channel>.flat"; it isolates
+  /// its single output.
+  bool collapse = false;
+};
+
+/// Threshold of one residual's detector, and the standardization CUSUM and GLR use.
+struct ChannelThreshold {
+  std::string channel;
+  double threshold = 0.0;  ///< on the persistent statistic s~ (> 0)
+  double mean = 0.0;       ///< mean of R on fault-free data (CUSUM, GLR)
+  double stddev = 1.0;     ///< standard deviation of R on fault-free data (> 0; CUSUM, GLR)
+};
+
+/// The identification envelope (seed paper section 4.2). Limits on the navigation estimate.
+struct EnvelopeLimits {
+  bool enabled = true;
+  double max_horizontal_speed = 10.0;         ///< m/s, |v_xy| in the world frame
+  double max_vertical_speed = 2.0;            ///< m/s, |v_z| in the world frame
+  double max_pitch = 20.0 * 3.14159265358979323846 / 180.0;  ///< rad, |pitch|
+  double max_roll = 10.0 * 3.14159265358979323846 / 180.0;   ///< rad, |roll|
+};
+
+/// Where the vehicle is with respect to the envelope at one sample.
+struct EnvelopeSample {
+  double horizontal_speed = 0.0;  ///< m/s
+  double vertical_speed = 0.0;    ///< m/s (sign ignored)
+  double pitch = 0.0;             ///< rad (sign ignored)
+  double roll = 0.0;              ///< rad (sign ignored)
+};
+
+struct MonitorConfig {
+  BankStructure structure = BankStructure::kDedicated;
+  std::vector<ResidualSpec> residuals;        ///< empty: one per output of the bank, default weights
+  DetectorParams detector;
+  std::vector<ChannelThreshold> thresholds;   ///< one per residual; empty: nothing is ever declared
+                                              ///< (calibration mode: statistics only)
+  EnvelopeLimits envelope;
+  double warmup_s = 1.0;  ///< s from the first sample during which nothing is declared
+  double clear_s = 1.0;   ///< s the statistic must stay at or below the threshold to clear an alarm
+};
+
+enum class AlarmLevel : uint8_t { kNone = 0, kWarning = 1, kAlarm = 2 };
+
+/// A warning, alarm, confirmation or clearing, or an envelope exit or entry.
+struct MonitorEvent {
+  long sample = 0;
+  double t = 0.0;       ///< s, sample * sample_dt
+  std::string kind;     ///< fdi_warning, fdi_alarm, fdi_confirmation, fdi_clear, fdi_warning_cleared,
+                        ///< envelope_exit, envelope_entry
+  std::string channel;  ///< residual channel ("" for envelope events)
+  std::string detail;   ///< e.g. "R = 41.2 > 25 (threshold)" or the violated envelope limit
+};
+
+/// Default weight m of output j of a model: 1 / (variance of its one-step prediction error, raw
+/// units), from the model's innovation_covariance when present (S_jj scale_j^2), else from its
+/// identification fit ((1 - one_step_vaf / 100) scale_j^2, floored at 1e-6 scale_j^2), else
+/// 1 / scale_j^2. So a fault-free R of one output is about chi-square with one degree of freedom.
+double DefaultWeight(const StateSpaceModel& model, int output);
+
+class FdiMonitor {
+ public:
+  /// kDedicated: a bank of single-output models; kGlobal and kGeneralized: a bank of exactly one
+  /// model on all outputs (kGeneralized needs its innovation_covariance). sample_dt: s between
+  /// Step() calls. Throws MonitorConfigError / ModelError.
+  FdiMonitor(const Bank& bank, const MonitorConfig& config, double sample_dt);
+  ~FdiMonitor();
+  FdiMonitor(FdiMonitor&&) noexcept;
+  FdiMonitor& operator=(FdiMonitor&&) noexcept;
+
+  /// Inputs Step() takes, in this order (the union of the models' inputs, first-seen order).
+  const std::vector<std::string>& input_names() const;
+  /// Outputs (sensor channels) Step() takes, in this order.
+  const std::vector<std::string>& output_names() const;
+  /// Residual channels, in the order of residual(), statistic(), alarm().
+  const std::vector<std::string>& residual_channels() const;
+
+  /// One sample: u (raw, input_names order), y (raw, output_names order), where the vehicle is.
+  /// Non-finite u or y throws InputError naming the channel and sample.
+  void Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const EnvelopeSample& envelope);
+
+  /// After Step(): per residual channel.
+  const Eigen::VectorXd& residual() const;              ///< R_k (after smoothing)
+  const Eigen::VectorXd& statistic() const;             ///< s_k
+  const Eigen::VectorXd& persistent_statistic() const;  ///< s~_k (NaN during warm-up)
+  const std::vector<AlarmLevel>& alarm() const;
+  /// Per residual channel: index into output_names() of the output it names as faulty, -1 if none
+  /// (dedicated: the output the channel is named after; generalized: output j; global: the output with
+  /// the largest normalized error e_j^2 / S_jj at the residual's last update, frozen from a
+  /// warning or alarm until it clears).
+  const std::vector<int>& isolated_output() const;
+  /// One-step predictions y^[k | k-1] of every output (raw, output_names order) by the observer that
+  /// produces that output's residual (held between a slow model's steps).
+  const Eigen::VectorXd& prediction() const;
+  bool inside_envelope() const;
+  long samples() const;
+  /// Events since the last call, in time order.
+  std::vector<MonitorEvent> TakeEvents();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The generalized observers of one model on all outputs: observer j uses every output but j, with
+/// the Kalman gain of the model's innovation form (process noise K S K', measurement noise S, cross
+/// covariance K S; S = innovation_covariance) restricted to the other outputs. Its prediction of
+/// output j never saw sensor j: the virtual sensor for reconfiguration.
+class GeneralizedObservers {
+ public:
+  /// Throws ModelError if the model has no innovation_covariance or fewer than 2 outputs.
+  explicit GeneralizedObservers(const StateSpaceModel& full_model);
+  ~GeneralizedObservers();
+  GeneralizedObservers(GeneralizedObservers&&) noexcept;
+  GeneralizedObservers& operator=(GeneralizedObservers&&) noexcept;
+
+  const StateSpaceModel& model() const;
+  /// One sample of the model's period: u raw (model.inputs order), y raw (model.outputs order).
+  void Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y);
+  /// Prediction y^[k | k-1] of every output by observer j (raw units), formed by the last Step().
+  const Eigen::VectorXd& Prediction(int j) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace helisim::fdi

@@ -1,0 +1,52 @@
+// The real run function of a campaign: one scenario loaded with the run's overrides, flown.
+#include <filesystem>
+#include <memory>
+
+#include "fdi/monitor.h"
+#include "sim/campaign_export.h"
+#include "sim/campaign_runner.h"
+#include "sim/errors.h"
+
+namespace helisim::sim {
+
+Scenario PrepareCampaignScenario(const Campaign& c, const RunPlan& plan, const RunContext& ctx) {
+  Scenario s = LoadRunScenario(c, plan);
+  if (plan.calibration) {
+    s.fdi.monitor.thresholds.clear();  // statistics only: nothing is declared
+  } else if (ctx.thresholds && s.fdi.enabled && !ctx.thresholds->empty()) {
+    s.fdi.monitor.thresholds = *ctx.thresholds;
+  }
+  return s;
+}
+
+RunRecord FlyCampaignRun(const Campaign& c, const RunPlan& plan, const RunContext& ctx) {
+  try {
+    const Scenario s = PrepareCampaignScenario(c, plan, ctx);
+    RunOptions opt;
+    opt.stop = ctx.stop;
+    std::unique_ptr<fdi::ThresholdCalibrator> cal;
+    if (plan.calibration && ctx.calibrator && s.fdi.enabled) {
+      const fdi::FdiMonitor probe(s.fdi.bank, s.fdi.monitor, s.dt());
+      cal = std::make_unique<fdi::ThresholdCalibrator>(probe.residual_channels(), s.dt());
+      opt.calibrator = cal.get();
+    }
+    std::unique_ptr<TrainingCsvWriter> training;
+    if (!ctx.training_csv.empty()) {
+      training = std::make_unique<TrainingCsvWriter>(ctx.training_csv, ctx.residuals);
+      opt.log = training.get();
+    }
+    const RunResult r = Run(s, opt);
+    if (training) {
+      if (r.status == RunStatus::kInterrupted) training->Discard();
+      else training->Commit();
+    }
+    if (ctx.calibrator) *ctx.calibrator = std::move(cal);
+    return RecordOf(c, plan, r);
+  } catch (const std::exception& e) {
+    // a run that cannot be set up (trim, controller, a sampled value the loader rejects) is an
+    // outcome of the campaign, recorded with its reason
+    return ErrorRecord(c, plan, e.what());
+  }
+}
+
+}  // namespace helisim::sim

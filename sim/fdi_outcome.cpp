@@ -1,0 +1,130 @@
+#include "sim/fdi_outcome.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "sim/summary.h"
+#include "sim/yaml_doc.h"
+
+namespace helisim::sim {
+
+void FdiTrace::Record(const fdi::FdiMonitor& monitor, const std::array<uint8_t, sensors::kNumChannels>& labels) {
+  if (residuals_.empty()) {
+    residuals_ = monitor.residual_channels();
+    outputs_ = monitor.output_names();
+    alarm_.resize(residuals_.size());
+    stat_.resize(residuals_.size());
+    iso_.resize(residuals_.size());
+    label_.resize(sensors::kNumChannels);
+  }
+  for (size_t r = 0; r < residuals_.size(); ++r) {
+    alarm_[r].push_back(static_cast<uint8_t>(monitor.alarm()[r]));
+    stat_[r].push_back(static_cast<float>(monitor.persistent_statistic()[static_cast<Eigen::Index>(r)]));
+    const int o = monitor.isolated_output()[r];
+    const std::string& name = o >= 0 ? outputs_[static_cast<size_t>(o)] : residuals_[r];
+    int idx = -1;
+    for (size_t i = 0; i < names_.size(); ++i)
+      if (names_[i] == name) idx = static_cast<int>(i);
+    if (idx < 0) {
+      names_.push_back(name);
+      idx = static_cast<int>(names_.size()) - 1;
+    }
+    iso_[r].push_back(static_cast<int16_t>(idx));
+  }
+  for (int c = 0; c < sensors::kNumChannels; ++c) label_[c].push_back(labels[c]);
+  ++samples_;
+}
+
+void FdiTrace::Outcomes(const std::vector<sensors::FaultSpec>& faults, double t0, double dt, double flown,
+                        std::vector<FaultOutcome>* outcomes, std::vector<ChannelFalseAlarms>* false_alarms) const {
+  constexpr auto kAlarm = static_cast<uint8_t>(fdi::AlarmLevel::kAlarm);
+  const long n = samples_;
+  const size_t nr = residuals_.size();
+  auto name_index = [&](const std::string& ch) {
+    for (size_t i = 0; i < names_.size(); ++i)
+      if (names_[i] == ch) return static_cast<int>(i);
+    return -1;
+  };
+  outcomes->clear();
+  for (const auto& f : faults) {
+    for (sensors::Channel c : sensors::ResolveTarget(f.target)) {
+      FaultOutcome o;
+      o.channel = sensors::ChannelName(c);
+      o.type = sensors::FaultTypeName(f.type);
+      o.onset_s = f.start;
+      o.end_s = std::min(f.start + f.duration, flown);
+      const int own = name_index(o.channel);
+      const long k0 = std::max(0L, std::lround(std::ceil((f.start - t0) / dt - 1e-9)));
+      for (long k = k0; k < n && t0 + static_cast<double>(k) * dt < f.start + f.duration - 1e-9; ++k) {
+        for (size_t r = 0; r < nr; ++r) {
+          const bool mine = own >= 0 && iso_[r][k] == own;
+          if (mine && std::isfinite(stat_[r][k]) && residuals_[r] == o.channel)
+            o.peak_statistic = std::max(o.peak_statistic, static_cast<double>(stat_[r][k]));
+          if (alarm_[r][k] != kAlarm) continue;
+          if (o.detected_by.empty()) o.detected_by = names_[static_cast<size_t>(iso_[r][k])];
+          if (mine && !o.detected) {
+            o.detected = true;
+            o.detection_time_s = t0 + static_cast<double>(k) * dt - f.start;
+          }
+        }
+      }
+      outcomes->push_back(o);
+    }
+  }
+  // the samples where a channel's alarm is not false: its faults plus the grace after each ends
+  const long grace = std::lround(kFaultEndGrace / dt);
+  std::vector<std::vector<uint8_t>> excused(sensors::kNumChannels);
+  for (int c = 0; c < sensors::kNumChannels; ++c) {
+    excused[c] = label_.empty() ? std::vector<uint8_t>() : label_[c];
+    long since_end = -1;
+    for (long k = 0; k < n; ++k) {
+      if (label_[c][k]) {
+        since_end = 0;
+      } else if (since_end >= 0 && since_end < grace) {
+        ++since_end;
+        excused[c][k] = 1;
+      }
+    }
+  }
+  false_alarms->clear();
+  for (size_t i = 0; i < names_.size(); ++i) false_alarms->push_back({names_[i], 0, 0.0});
+  for (size_t r = 0; r < nr; ++r) {
+    uint8_t prev = 0;
+    for (long k = 0; k < n; ++k) {
+      const int idx = iso_[r][k];
+      const auto c = sensors::ParseChannel(names_[static_cast<size_t>(idx)]);
+      const uint8_t a = alarm_[r][k];
+      if (!(c && excused[*c][k] != 0)) {
+        ChannelFalseAlarms& fa = (*false_alarms)[static_cast<size_t>(idx)];
+        if (a == kAlarm && prev != kAlarm) ++fa.count;
+        if (std::isfinite(stat_[r][k]) && residuals_[r] == fa.channel)
+          fa.peak_statistic = std::max(fa.peak_statistic, static_cast<double>(stat_[r][k]));
+      }
+      prev = a;
+    }
+  }
+}
+
+std::string FdiOutcomeJson(const std::vector<FaultOutcome>& faults, const std::vector<ChannelFalseAlarms>& false_alarms) {
+  auto num = [](double v) { return std::isfinite(v) ? FormatDouble(v) : std::string("null"); };
+  std::ostringstream o;
+  o << "  \"faults\": [";
+  for (size_t i = 0; i < faults.size(); ++i) {
+    const auto& f = faults[i];
+    o << (i ? ",\n" : "\n") << "    {\"channel\": " << JsonString(f.channel) << ", \"type\": " << JsonString(f.type)
+      << ", \"onset_s\": " << num(f.onset_s) << ", \"end_s\": " << num(f.end_s)
+      << ", \"detected\": " << (f.detected ? "true" : "false") << ", \"detected_by\": "
+      << (f.detected_by.empty() ? std::string("null") : JsonString(f.detected_by))
+      << ", \"detection_time_s\": " << (f.detected ? num(f.detection_time_s) : std::string("null"))
+      << ", \"peak_statistic\": " << num(f.peak_statistic) << "}";
+  }
+  o << (faults.empty() ? "],\n" : "\n  ],\n");
+  o << "  \"false_alarms\": {";
+  for (size_t i = 0; i < false_alarms.size(); ++i)
+    o << (i ? ", " : "") << JsonString(false_alarms[i].channel) << ": " << false_alarms[i].count;
+  o << "}";
+  return o.str();
+}
+
+}  // namespace helisim::sim

@@ -1,0 +1,261 @@
+// The FDI bank in the closed loop (issue "Detect it"): the shipped OKID bank and its calibrated
+// thresholds (scenarios/banks/, made by scripts/make_banks.sh from flights with seeds 1-2 and 11-30),
+// faults starting during the pedal 3211, navigation on the truth so the loop does not react, seeds
+// never used for identification or calibration.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "fdi/io/log_table.h"
+#include "fdi/io/threshold_io.h"
+#include "sensors/measurement.h"
+#include "sim/fdi_replay.h"
+#include "sim/log.h"
+#include "sim/run.h"
+#include "sim/scenario.h"
+
+namespace helisim::sim {
+namespace {
+
+const std::string kSrc = HELISIM_SOURCE_DIR;
+const char* kChannels[] = {"gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z",
+                           "mag_x",  "mag_y",  "mag_z",  "gps_x", "gps_y", "gps_z"};
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("helisim_fdi_loop_" + name)).string();
+}
+
+/// 60 s hover with one 3211 per channel (the pedal one at 40-42.8 s), moderate turbulence.
+std::string ScenarioText(const std::string& faults, uint64_t seed, const std::string& extra_fdi = "",
+                         const std::string& nav = "truth", const std::string& lat_amplitude = "0.004",
+                         double lat_start = 20) {
+  char lat[160];
+  std::snprintf(lat, sizeof(lat), "  - {type: \"3211\", channel: lat, start: %g, amplitude: %s, unit_time: 0.3}\n",
+                lat_start, lat_amplitude.c_str());
+  return "format_version: 1\nduration: 60\nseed: " + std::to_string(seed) + "\nvehicle: " + kSrc +
+         "/scenarios/vehicles/xcell60.yaml\n"
+         "wind: {mean_speed: 3.0, mean_direction: 4.71238898, turbulence_enabled: 1, w20: 15.433}\n"
+         "manoeuvres:\n"
+         "  - {type: \"3211\", channel: col, start: 10, amplitude: 0.010, unit_time: 0.5}\n" +
+         std::string(lat) +
+         "  - {type: \"3211\", channel: lon, start: 30, amplitude: 0.004, unit_time: 0.3}\n"
+         "  - {type: \"3211\", channel: ped, start: 40, amplitude: 0.030, unit_time: 0.4}\n"
+         "navigation: {source: " + nav + "}\n" + (faults.empty() ? "" : "faults:\n" + faults) +
+         "fdi:\n  bank: " + kSrc + "/scenarios/banks/okid.yaml\n  thresholds: " + kSrc +
+         "/scenarios/banks/okid.thresholds.yaml\n  collapse_window: 1.0\n" + extra_fdi;
+}
+
+Scenario Load(const std::string& text, const std::string& name) {
+  const std::string path = TempPath(name + ".yaml");
+  std::ofstream(path) << text;
+  return LoadScenario(path);
+}
+
+/// Alarms raised on a channel other than `own` (either of its residuals) in [t0, t1).
+int OtherAlarms(const RunResult& r, const std::string& own, double t0, double t1) {
+  int n = 0;
+  for (const auto& e : r.events) {
+    if (e.t < t0 - 1e-9 || e.t >= t1 - 1e-9) continue;
+    if (e.kind != "fdi_alarm" && e.kind != "fdi_confirmation") continue;
+    if (e.channel != own && e.channel != own + ".flat") ++n;
+  }
+  return n;
+}
+
+struct Case {
+  const char* name;
+  const char* spec;           // the fault's keys after channel and start
+  std::set<std::string> miss;  // channels where this fault is known to go undetected (see below)
+};
+
+// Known misses, all measured and explained in the README ("What the bank detects"):
+// - gps_y hovers near 0 m in the local frame (the start point is the origin): a zero or a factor
+//   0.5 on a reading near zero changes it by centimetres, below the DGPS noise floor of its observer;
+// - stuck at the last value on acc_y and gps_z: their observers' errors do not collapse enough
+//   (acc_y is dominated by turbulence the observer cannot predict even with a live sensor).
+const Case kCases[] = {
+    {"stuck", "type: stuck", {"acc_y", "gps_y", "gps_z"}},
+    {"zero", "type: stuck, value: 0", {"gps_y"}},
+    {"drift50", "type: drift, offset: 0.5, fraction: true, reference_from: BANK", {}},
+    {"mult50", "type: multiplicative, factor: 0.5", {"gps_y"}},
+};
+
+class FdiFaultMatrix : public ::testing::TestWithParam<int> {};
+
+TEST_P(FdiFaultMatrix, DetectedAndIsolatedOnEachChannel) {
+  const Case& c = kCases[GetParam()];
+  std::string spec = c.spec;
+  const auto b = spec.find("BANK");
+  if (b != std::string::npos) spec.replace(b, 4, kSrc + "/scenarios/banks/okid.yaml");
+  int detected = 0;
+  for (const char* ch : kChannels) {
+    SCOPED_TRACE(std::string(c.name) + " on " + ch);
+    const std::string faults = std::string("  - {channel: ") + ch + ", start: 41, duration: 10, " + spec + "}\n";
+    const Scenario s = Load(ScenarioText(faults, 21), std::string(c.name) + "_" + ch);
+    const RunResult r = sim::Run(s, RunOptions{});
+    ASSERT_EQ(r.status, RunStatus::kCompleted) << r.status_reason;
+    ASSERT_TRUE(r.fdi);
+    ASSERT_EQ(r.faults.size(), 1u);
+    const FaultOutcome& f = r.faults[0];
+    EXPECT_EQ(f.channel, ch);
+    // isolation: while the fault is active no other channel raises an alarm
+    EXPECT_EQ(OtherAlarms(r, ch, 41.0, 51.0), 0);
+    if (c.miss.count(ch)) {
+      EXPECT_FALSE(f.detected) << "a known miss is detected now: update the README figures and this list";
+      continue;
+    }
+    EXPECT_TRUE(f.detected);
+    EXPECT_EQ(f.detected_by, ch);
+    EXPECT_GE(f.detection_time_s, 0.0);
+    EXPECT_LT(f.detection_time_s, 10.0);
+    detected += f.detected;
+  }
+  EXPECT_EQ(detected, 12 - static_cast<int>(c.miss.size()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, FdiFaultMatrix, ::testing::Range(0, 4),
+                         [](const ::testing::TestParamInfo<int>& i) { return std::string(kCases[i.param].name); });
+
+// A fault that starts while the vehicle is outside the identification envelope (roll above 4.5 deg
+// during a lateral 3211) is only a warning, and is confirmed at the first sample back inside.
+TEST(FdiLoop, FaultOutsideTheEnvelopeIsConfirmedAfterReentry) {
+  const Scenario s = Load(ScenarioText("  - {channel: mag_x, type: stuck, start: 36, value: 0, duration: 15}\n", 21,
+                                       "  envelope: {max_roll_deg: 4.5, source: truth}\n", "truth", "0.006", 35),
+                          "envelope");
+  const RunResult r = sim::Run(s, RunOptions{});
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.status_reason;
+  double warning = -1, entry = -1, confirmation = -1;
+  for (const auto& e : r.events) {
+    if (e.t < 36.0 - 1e-9) continue;
+    if (e.kind == "fdi_warning" && e.channel.rfind("mag_x", 0) == 0 && warning < 0) warning = e.t;
+    if (e.kind == "envelope_entry" && warning >= 0 && entry < 0) entry = e.t;
+    if (e.kind == "fdi_confirmation" && e.channel.rfind("mag_x", 0) == 0 && confirmation < 0) confirmation = e.t;
+  }
+  ASSERT_GE(warning, 36.0);
+  EXPECT_LT(warning, 36.5);
+  ASSERT_GT(entry, warning);
+  EXPECT_NEAR(confirmation, entry, 1e-9) << "confirmed at the re-entry sample";
+  ASSERT_EQ(r.faults.size(), 1u);
+  EXPECT_TRUE(r.faults[0].detected);
+  EXPECT_NEAR(r.faults[0].detection_time_s, confirmation - 36.0, 1e-9) << "the warning alone is not a detection";
+}
+
+// helisim fdi's path: the same faults injected offline into the recorded fault-free log give the
+// loop's detections to the tick (navigation on the truth, so the loop does not react to them).
+TEST(FdiLoop, OfflineInjectionEqualsTheLoopToTheTick) {
+  const std::string faults =
+      "  - {channel: gyro_x, type: drift, start: 41, duration: 5, offset: 0.02}\n"
+      "  - {channel: mag_z, type: stuck, start: 43, duration: 6}\n"
+      "  - {channel: gyro_z, type: multiplicative, start: 40.5, duration: 8, factor: 0.5}\n"
+      "  - {channel: gps_x, type: drift, start: 45, offset: 0.3}\n";
+  const Scenario with = Load(ScenarioText(faults, 23), "offline_with");
+  const RunResult loop = sim::Run(with, RunOptions{});
+  ASSERT_EQ(loop.status, RunStatus::kCompleted);
+
+  const Scenario clean = Load(ScenarioText("", 23), "offline_clean");
+  const std::string csv = TempPath("offline_clean.csv");
+  {
+    CsvLogWriter w(csv);
+    RunOptions o;
+    o.log = &w;
+    ASSERT_EQ(sim::Run(clean, o).status, RunStatus::kCompleted);
+  }
+  const fdi::LogTable table = fdi::LogTable::ReadCsv(csv);
+  LogFdiOptions lo;
+  lo.inject = with.faults;
+  lo.seed = with.seed;
+  const LogFdiResult off = RunFdiOnLog(table, with.fdi.bank, with.fdi.monitor, lo);
+  ASSERT_EQ(off.faults.size(), loop.faults.size());
+  int detected = 0;
+  for (size_t i = 0; i < off.faults.size(); ++i) {
+    SCOPED_TRACE(loop.faults[i].channel);
+    EXPECT_EQ(off.faults[i].detected, loop.faults[i].detected);
+    EXPECT_EQ(off.faults[i].detected_by, loop.faults[i].detected_by);
+    EXPECT_EQ(off.faults[i].detection_time_s, loop.faults[i].detection_time_s);  // same tick: exact
+    detected += loop.faults[i].detected;
+  }
+  EXPECT_GE(detected, 3) << "the comparison must involve real detections";
+  std::vector<std::string> a, b;
+  for (const auto& e : loop.events)
+    if (e.kind.rfind("fdi_", 0) == 0) a.push_back(FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
+  for (const auto& e : off.events)
+    if (e.kind.rfind("fdi_", 0) == 0) b.push_back(FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
+  EXPECT_EQ(a, b);
+  std::filesystem::remove(csv);
+}
+
+// Thresholds calibrated at 1 false alarm per hour (seeds 11-30): on fault-free flights with other
+// seeds the alarms stay within what that rate allows (24 residuals, Poisson 99.9% bound).
+TEST(FdiLoop, FalseAlarmsOnOtherSeedsWithinTheCalibratedRate) {
+  const fdi::ThresholdFile thr = fdi::ReadThresholdFile(kSrc + "/scenarios/banks/okid.thresholds.yaml");
+  ASSERT_EQ(thr.report.options.false_alarms_per_hour, 1.0);
+  int alarms = 0;
+  double hours = 0.0;
+  for (uint64_t seed : {101, 102, 103, 104, 105, 106}) {
+    const Scenario s = Load(ScenarioText("", seed), "fa_" + std::to_string(seed));
+    const RunResult r = sim::Run(s, RunOptions{});
+    ASSERT_EQ(r.status, RunStatus::kCompleted);
+    for (const auto& f : r.false_alarms) alarms += f.count;
+    hours += (r.duration_flown - s.fdi.monitor.warmup_s) / 3600.0;
+  }
+  const double expected = 24 * 1.0 * hours;  // 24 residuals at the calibrated rate: 0.6
+  // Poisson(0.6): P(N >= 5) < 0.001
+  EXPECT_LE(alarms, 4) << "expected about " << expected << " false alarms in " << hours << " h";
+}
+
+// Reconfiguration: the roll gyro sticks at zero with the helicopter on its navigation filter. Without
+// reconfiguration it rolls past its safety limit; with it the filter takes the generalized
+// observer's estimate of gyro_x once the FDI declares the sensor, and the flight goes on.
+TEST(FdiLoop, ReconfigurationFliesThroughAStuckRollGyro) {
+  const std::string path = kSrc + "/scenarios/examples/reconfiguration.yaml";
+  const Scenario with = LoadScenario(path);
+  ASSERT_TRUE(with.fdi.reconfigure);
+  const RunResult a = sim::Run(with, RunOptions{});
+  ScenarioOverrides o;
+  o.key_paths.values = {{"fdi.reconfiguration.enabled", "false"}};
+  const Scenario without = LoadScenario(path, o);
+  const RunResult b = sim::Run(without, RunOptions{});
+  EXPECT_EQ(b.status, RunStatus::kDiverged) << b.status_reason;
+  EXPECT_EQ(a.status, RunStatus::kCompleted) << a.status_reason;
+  bool reconfigured = false;
+  for (const auto& e : a.events) reconfigured = reconfigured || (e.kind == "reconfiguration" && e.channel == "gyro_x");
+  EXPECT_TRUE(reconfigured);
+  ASSERT_FALSE(a.faults.empty());
+  EXPECT_TRUE(a.faults[0].detected);
+}
+
+TEST(FdiLoop, BadFdiSectionsNameTheKey) {
+  auto fails = [](const std::string& text, const std::string& needle) {
+    try {
+      Load(text, "bad");
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "no error for " << needle;
+  };
+  const std::string good = ScenarioText("", 1);
+  std::string t = good;
+  t.replace(t.find("collapse_window: 1.0"), 20, "collapse_window: 1.0\n  structure: sideways");
+  fails(t, "fdi.structure");
+  t = good;
+  t.replace(t.find("okid.yaml"), 9, "nope.yaml");
+  fails(t, "fdi.bank");
+  t = good;
+  t.replace(t.find("collapse_window: 1.0"), 20, "collapse_window: 1.0\n  detector: {type: cusum}");
+  fails(t, "fdi.thresholds");  // calibrated for the threshold detector
+  t = good;
+  t.replace(t.find("collapse_window: 1.0"), 20, "");
+  fails(t, "fdi");  // the thresholds name .flat residuals that do not exist
+  t = good;
+  t.replace(t.find("collapse_window: 1.0"), 20, "collapse_window: 1.0\n  envelope: {max_roll_deg: -3}");
+  fails(t, "fdi.envelope.max_roll_deg");
+}
+
+}  // namespace
+}  // namespace helisim::sim

@@ -1,0 +1,223 @@
+// helisim campaign, flown for real (a few seconds of flight per run, a dozen runs): the same runs.csv
+// with --jobs 1, --jobs 2 and mpirun -np 2; resume after kill -9; replay equals the row; a failing
+// run does not stop the campaign; the HDF5 training file reads back with its labels.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "sim/campaign.h"
+#include "sim/campaign_runner.h"
+#include "tests/sim/campaign_test_util.h"
+#include "tests/tools/cli_test_util.h"
+
+namespace helisim::tools {
+namespace {
+
+using test_util::Sh;
+using test_util::Slurp;
+
+const char* kCampaign =
+    "format_version: 1\nname: cli\nscenario: base.yaml\nseed: 3\nduration: 4\n"
+    "parameters:\n"
+    "  wind.w20: {dist: uniform, min: 0, max: 6}\n"
+    "  vehicle.mass: {dist: list, values: [8.2, 8.0, 8.2, 8.4, 8.2, 900]}\n"  // 900 kg: cannot hover
+    "  faults[0].start: {dist: uniform, min: 1.5, max: 2.5}\n"
+    "faults:\n"
+    "  channels: [gyro_x, gyro_z]\n"
+    "  start: 2\n"
+    "  types:\n"
+    "    - {type: stuck, value: 0, label: stuck_zero}\n"
+    "    - {type: drift, magnitudes: [0.5]}\n"
+    "  runs_per_cell: 2\n"
+    "fault_free_runs: 3\n"
+    "calibration: {runs: 3, false_alarms_per_hour: 10}\n";
+
+class CampaignCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scratch_ = new sim::campaign_test::Scratch("cli");
+    file_ = scratch_->Write("c.yaml", kCampaign);
+    const auto r = Sh("campaign " + file_ + " --out " + scratch_->Path("ref") + " --jobs 1 --export-training " +
+                      scratch_->Path("train"));
+    ref_ok_ = r.code == 0;
+    ref_out_ = r.out;
+    ref_ = Slurp(scratch_->Path("ref") + "/runs.csv");
+  }
+  static void TearDownTestSuite() {
+    delete scratch_;
+    scratch_ = nullptr;
+  }
+  static sim::campaign_test::Scratch* scratch_;
+  static std::string file_, ref_, ref_out_;
+  static bool ref_ok_;
+};
+sim::campaign_test::Scratch* CampaignCli::scratch_ = nullptr;
+std::string CampaignCli::file_, CampaignCli::ref_, CampaignCli::ref_out_;
+bool CampaignCli::ref_ok_ = false;
+
+long Rows(const std::string& csv) {
+  long n = 0;
+  for (char ch : csv) n += ch == '\n';
+  return n - 1;
+}
+
+TEST_F(CampaignCli, CompletesWithAFailingRunAndWritesItsOutputs) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  // 3 fault-free + 2 channels x 2 cells x 2 runs
+  EXPECT_EQ(Rows(ref_), 11);
+  // run 5 has the 900 kg helicopter: recorded with its reason, the others completed
+  const sim::Campaign c = sim::LoadCampaign(file_);
+  std::istringstream in(ref_);
+  std::string line;
+  std::getline(in, line);
+  int completed = 0;
+  while (std::getline(in, line)) {
+    const sim::RunRecord r = sim::ParseRunRow(c, line);
+    if (r.run == 5) {
+      EXPECT_NE(r.status, "completed") << line;
+      EXPECT_FALSE(r.status_reason.empty());
+    } else {
+      completed += r.status == "completed";
+    }
+  }
+  EXPECT_EQ(completed, 10);
+  for (const char* f : {"tables.md", "tables.csv", "summary.json", "campaign.resolved.yaml", "roc.csv",
+                        "detection_probability.csv", "false_alarm_rate.csv", "detection_times.csv",
+                        "calibration_default.txt", "roc_default.png"})
+    EXPECT_TRUE(std::filesystem::exists(scratch_->Path("ref") + "/" + f)) << f;
+  EXPECT_NE(Slurp(scratch_->Path("ref") + "/summary.json").find("\"runs\": 11"), std::string::npos);
+}
+
+TEST_F(CampaignCli, SameRunsCsvWithTwoJobsAndTwoRanks) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  const auto r2 = Sh("campaign " + file_ + " --out " + scratch_->Path("j2") + " --jobs 2 --no-plots");
+  ASSERT_EQ(r2.code, 0) << r2.out;
+  EXPECT_EQ(Slurp(scratch_->Path("j2") + "/runs.csv"), ref_);
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "mpirun not found: the MPI comparison is skipped";
+  }
+  const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 " +
+                          std::string(HELISIM_BINARY) + " campaign " + file_ + " --out " + scratch_->Path("mpi") +
+                          " --no-plots --quiet 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_EQ(WEXITSTATUS(rc), 0);
+  EXPECT_EQ(Slurp(scratch_->Path("mpi") + "/runs.csv"), ref_);
+  EXPECT_EQ(Slurp(scratch_->Path("mpi") + "/tables.csv"), Slurp(scratch_->Path("ref") + "/tables.csv"));
+}
+
+TEST_F(CampaignCli, ResumeAfterKill9FinishesWithNothingLostOrTwice) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  const std::string out = scratch_->Path("killed");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execl(HELISIM_BINARY, HELISIM_BINARY, "campaign", file_.c_str(), "--out", out.c_str(), "--jobs", "1", "--no-plots",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // wait for some rows in the journal, then kill -9
+  const auto t0 = std::chrono::steady_clock::now();
+  long rows = 0;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    rows = Rows(Slurp(out + "/journal.csv")) - 1;  // minus the fingerprint line
+    if (rows >= 4) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGKILL);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_GE(rows, 4);
+  ASSERT_FALSE(std::filesystem::exists(out + "/runs.csv")) << "finished before the kill; nothing to test";
+  const auto r = Sh("campaign " + file_ + " --out " + out + " --resume --jobs 2 --no-plots");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(Slurp(out + "/runs.csv"), ref_);
+  // every run in the journal exactly once
+  std::istringstream j(Slurp(out + "/journal.csv"));
+  std::string line;
+  std::set<long> seen;
+  int n = 0;
+  while (std::getline(j, line))
+    if (++n > 2) EXPECT_TRUE(seen.insert(std::stol(line)).second) << "twice: " << line;
+  EXPECT_EQ(seen.size(), 11u);
+}
+
+TEST_F(CampaignCli, ReplayEqualsItsRow) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  for (const char* run : {"4", "9"}) {
+    const std::string out = scratch_->Path(std::string("replay") + run);
+    const auto r = Sh("campaign " + file_ + " --replay " + run + " --from " + scratch_->Path("ref") + " --out " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const std::string row = Slurp(out + "/row.csv");
+    const std::string body = row.substr(row.find('\n') + 1);
+    EXPECT_NE(ref_.find("\n" + body), std::string::npos) << body;
+    for (const char* f : {"log.csv", "summary.json", "events.csv", "scenario.resolved.yaml"})
+      EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  }
+}
+
+TEST_F(CampaignCli, TrainingHdf5HasLabelsWhereTheFaultsAre) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  const std::string h5 = scratch_->Path("train") + "/training.h5";
+  hid_t f = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0) << h5;
+  hid_t ds = H5Dopen2(f, "labels", H5P_DEFAULT);
+  hid_t sp = H5Dget_space(ds);
+  hsize_t d[3];
+  ASSERT_EQ(H5Sget_simple_extent_ndims(sp), 3);
+  H5Sget_simple_extent_dims(sp, d, nullptr);
+  H5Sclose(sp);
+  std::vector<uint8_t> labels(d[0] * d[1] * d[2]), mask(d[0] * d[1]);
+  H5Dread(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, labels.data());
+  H5Dclose(ds);
+  ds = H5Dopen2(f, "mask", H5P_DEFAULT);
+  H5Dread(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, mask.data());
+  H5Dclose(ds);
+  std::vector<double> time(d[1]);
+  ds = H5Dopen2(f, "time", H5P_DEFAULT);
+  H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, time.data());
+  H5Dclose(ds);
+  H5Fclose(f);
+  EXPECT_EQ(d[0], 11u);
+  EXPECT_EQ(d[1], 401u);  // 4 s at 100 Hz
+  const sim::Campaign c = sim::LoadCampaign(file_);
+  for (hsize_t r = 0; r < d[0]; ++r) {
+    const sim::RunPlan p = sim::PlanRun(c, static_cast<long>(r));
+    const sim::CampaignCell& cell = c.cells[static_cast<size_t>(p.cell)];
+    double start = -1;
+    for (const auto& kv : p.values)
+      if (kv.first == "faults[0].start") start = std::stod(kv.second);
+    const int ch = cell.channel == "gyro_x" ? 0 : cell.channel == "gyro_z" ? 2 : -1;
+    long ones = 0, expect = 0;
+    for (hsize_t k = 0; k < d[1]; ++k) {
+      if (!mask[r * d[1] + k]) continue;
+      for (hsize_t j = 0; j < d[2]; ++j) {
+        const bool on = labels[(r * d[1] + k) * d[2] + j] != 0;
+        ones += on;
+        if (on) EXPECT_EQ(static_cast<int>(j), ch) << "run " << r;
+      }
+      expect += ch >= 0 && time[k] >= start - 1e-9;
+    }
+    if (r == 5) continue;  // the failed run has no samples
+    EXPECT_EQ(ones, expect) << "run " << r;
+  }
+}
+
+TEST_F(CampaignCli, BadCampaignFileFailsBeforeAnyRun) {
+  const std::string bad = scratch_->Write("bad.yaml", "format_version: 1\nscenario: base.yaml\nfault_free_runs: 2\n"
+                                                      "parameters:\n  vehicle.mass: {dist: uniform, min: 8}\n");
+  const auto r = Sh("campaign " + bad + " --out " + scratch_->Path("bad_out"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("bad.yaml:5:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("max"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(scratch_->Path("bad_out") + "/journal.csv"));
+}
+
+}  // namespace
+}  // namespace helisim::tools

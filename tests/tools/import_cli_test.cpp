@@ -1,0 +1,91 @@
+// End to end: `helisim import` (the built binary) on the shipped logs and on bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "tests/tools/cli_test_util.h"
+
+namespace {
+
+using helisim::tools::test_util::Sh;
+using helisim::tools::test_util::Slurp;
+namespace fs = std::filesystem;
+
+std::string DataDir() { return std::string(HELISIM_SOURCE_DIR) + "/../shared/data"; }
+std::string Tmp(const std::string& name) { return ::testing::TempDir() + "/helisim_import_" + name; }
+
+TEST(ImportCli, RflyMadToCsvAndList) {
+  const std::string log = DataDir() + "/rflymad-hil/TestCase_2_2000000001.ulg";
+  if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
+  const std::string out = Tmp("tc2.csv");
+  const auto r = Sh("import " + log + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("map rflymad_hil"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("200 Hz"), std::string::npos) << r.out;
+  const std::string csv = Slurp(out);
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header.rfind("t,t_log,gyro_x,gyro_y,gyro_z,acc_x", 0), 0u) << header;
+  for (const char* c : {"mag_new", "gps_x", "baro_alt", "u_motor1", "u_thrust", "fault_motor1", "airborne"})
+    EXPECT_NE(header.find(c), std::string::npos) << c;
+
+  const auto l = Sh("import --list " + log);
+  ASSERT_EQ(l.code, 0) << l.out;
+  for (const char* s : {"rfly_ctrl_lxl [0]", "fields: timestamp index id mode controls[0]", "sys_name", "parameters (",
+                        "changed during the log", "logged text: 7", "dropouts: 0", "skipped regions: none",
+                        "map: rflymad_hil", "airborne segments (t_log, land detector"})
+    EXPECT_NE(l.out.find(s), std::string::npos) << s << "\n" << l.out.substr(0, 3000);
+
+  // --from/--to in t_log seconds and a fixed rate
+  const auto w = Sh("import " + log + " --out " + out + " --rate 100 --from 5 --to 6");
+  ASSERT_EQ(w.code, 0) << w.out;
+  EXPECT_NE(w.out.find("101 rows at 100 Hz, t_log 5.000 .. 6.000 s"), std::string::npos) << w.out;
+}
+
+TEST(ImportCli, AlfaFolder) {
+  const std::string dir = DataDir() + "/alfa";
+  if (!fs::exists(dir)) GTEST_SKIP() << "no shipped logs: " << dir << " is absent";
+  const std::string out = Tmp("alfa.csv");
+  const auto r = Sh("import " + dir + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("map alfa_mavros_csv"), std::string::npos) << r.out;
+  EXPECT_NE(Slurp(out).find("fault_engine"), std::string::npos);
+  const auto l = Sh("import --list " + dir);
+  ASSERT_EQ(l.code, 0) << l.out;
+  EXPECT_NE(l.out.find("mavros-imu-data_raw [0]"), std::string::npos) << l.out;
+  EXPECT_NE(l.out.find("clock: %time"), std::string::npos) << l.out;
+}
+
+TEST(ImportCli, TruncatedLogStillImportsAndReportsTheCut) {
+  const std::string log = DataDir() + "/px4/sample_log_small.ulg";
+  if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
+  std::ifstream in(log, std::ios::binary);
+  std::string b{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string cut = Tmp("cut.ulg");
+  std::ofstream(cut, std::ios::binary) << b.substr(0, 700001);
+  const auto r = Sh("import " + cut + " --out " + Tmp("cut.csv"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("truncated message"), std::string::npos) << r.out;
+}
+
+TEST(ImportCli, BadInputExitsTwoNamingTheFile) {
+  const std::string junk = Tmp("junk.ulg");
+  std::ofstream(junk) << "this is not a log at all, just some text without any sync marker\n";
+  auto r = Sh("import " + junk + " --out " + Tmp("junk.csv"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(junk), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("magic"), std::string::npos) << r.out;
+  r = Sh("import /nonexistent/log.ulg --out " + Tmp("x.csv"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  const std::string badmap = Tmp("bad_map.yaml");
+  std::ofstream(badmap) << "name: m\ngroups:\n  - {group: a, topic: t, channels: [{name: c, feild: x}]}\n";
+  r = Sh("import " + junk + " --map " + badmap + " --out " + Tmp("x.csv"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("bad_map.yaml:3"), std::string::npos) << r.out;
+  r = Sh("import " + junk);
+  EXPECT_EQ(r.code, 2) << r.out;
+}
+
+}  // namespace

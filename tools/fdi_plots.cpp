@@ -1,0 +1,145 @@
+#include "tools/fdi_plots.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "tools/plot.h"
+
+namespace helisim::tools {
+namespace {
+
+double ThresholdOf(const std::vector<fdi::ChannelThreshold>& thresholds, const std::string& ch) {
+  for (const auto& t : thresholds)
+    if (t.channel == ch) return t.threshold;
+  return std::nan("");
+}
+
+std::string StatColumn(const sim::MemoryLog& log, const std::string& ch) {
+  return log.Has("stat_" + ch) ? "stat_" + ch : "res_" + ch;
+}
+
+}  // namespace
+
+std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vector<std::string>& channels,
+                                       const std::vector<fdi::ChannelThreshold>& thresholds,
+                                       const std::vector<sim::FaultOutcome>& faults,
+                                       const std::vector<sim::ChannelFalseAlarms>& false_alarms,
+                                       const std::string& dir, const std::string& tag) {
+  std::vector<std::string> paths;
+  if (log.rows() == 0 || channels.empty()) return paths;
+  const std::vector<double>& t = log.Column("t");
+  for (const auto& ch : channels) {
+    std::vector<const sim::FaultOutcome*> mine;
+    for (const auto& f : faults)
+      if (f.channel == ch) mine.push_back(&f);
+    int fa = 0;
+    for (const auto& f : false_alarms)
+      if (f.channel == ch) fa = f.count;
+    if (mine.empty() && fa == 0) continue;
+    const std::string col = StatColumn(log, ch);
+    const bool is_stat = col.rfind("stat_", 0) == 0;
+    plot::Figure fig;
+    fig.title = "FDI on " + ch + tag;
+    plot::Panel a;
+    a.title = "(a) " + std::string(is_stat ? "detector statistic" : "residual R = sum m (c - c^)^2") + " of " + ch;
+    a.xlabel = "t (s)";
+    a.ylabel = is_stat ? "statistic (-)" : "R (-)";
+    a.log_y = true;
+    plot::Series s;
+    s.label = is_stat ? "statistic" : "residual";
+    s.x = t;
+    s.y = log.Column(col);
+    a.series.push_back(s);
+    const double h = ThresholdOf(thresholds, ch);
+    if (std::isfinite(h)) a.hlines.push_back({h, "threshold", 1, true});
+    plot::Panel b;
+    b.title = "(b) detection flag: 0 none, 1 warning (outside the envelope), 2 alarm";
+    b.xlabel = "t (s)";
+    b.ylabel = "state (-)";
+    plot::Series flag;
+    flag.label = "alarm_" + ch;
+    flag.x = t;
+    flag.y = log.Column("alarm_" + ch);
+    flag.style = plot::Style::kStep;
+    flag.color = 3;
+    b.series.push_back(flag);
+    if (log.Has("fdi_envelope")) {
+      plot::Series env;
+      env.label = "inside envelope";
+      env.x = t;
+      env.y = log.Column("fdi_envelope");
+      env.style = plot::Style::kStep;
+      env.color = 2;
+      env.dashed = true;
+      b.series.push_back(env);
+    }
+    for (const auto* f : mine) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "%s onset", f->type.c_str());
+      a.shades.push_back({f->onset_s, f->end_s, a.shades.empty() ? "fault active" : ""});
+      a.vlines.push_back({f->onset_s, buf, 4});
+      b.vlines.push_back({f->onset_s, "", 4});
+      if (f->detected) {
+        std::snprintf(buf, sizeof(buf), "detected after %.2f s", f->detection_time_s);
+        a.vlines.push_back({f->onset_s + f->detection_time_s, buf, 1});
+        b.vlines.push_back({f->onset_s + f->detection_time_s, "", 1});
+      }
+      b.shades.push_back({f->onset_s, f->end_s, ""});
+    }
+    fig.panels = {a, b};
+    paths.push_back(dir + "/fdi_" + ch + ".png");
+    plot::SavePng(fig, paths.back());
+  }
+  {
+    plot::Figure fig;
+    fig.title = "FDI residuals over their thresholds" + tag;
+    fig.panel_height = 420;
+    plot::Panel p;
+    p.title = "statistic / threshold of every channel (an alarm needs > 1 inside the envelope)";
+    p.xlabel = "t (s)";
+    p.ylabel = "statistic / threshold (-)";
+    p.log_y = true;
+    int color = 0;
+    for (const auto& ch : channels) {
+      const double h = ThresholdOf(thresholds, ch);
+      if (!std::isfinite(h) || h <= 0) continue;
+      plot::Series s;
+      s.label = ch;
+      s.x = t;
+      s.y = log.Column(StatColumn(log, ch));
+      for (double& v : s.y) v /= h;
+      s.color = color++;
+      p.series.push_back(s);
+    }
+    p.hlines.push_back({1.0, "threshold", -1, true});
+    for (const auto& f : faults) p.shades.push_back({f.onset_s, f.end_s, p.shades.empty() ? "fault active" : ""});
+    if (!p.series.empty()) {
+      fig.panels = {p};
+      paths.push_back(dir + "/fdi_overview.png");
+      plot::SavePng(fig, paths.back());
+    }
+  }
+  return paths;
+}
+
+void PrintFdiReport(const std::vector<sim::FaultOutcome>& faults, const std::vector<sim::ChannelFalseAlarms>& false_alarms) {
+  for (const auto& f : faults) {
+    if (f.detected)
+      std::printf("fault %s on %s at %.2f s: detected after %.2f s%s\n", f.type.c_str(), f.channel.c_str(), f.onset_s,
+                  f.detection_time_s,
+                  f.detected_by == f.channel ? "" : (" (first alarm on " + f.detected_by + ")").c_str());
+    else
+      std::printf("fault %s on %s at %.2f s: NOT detected%s\n", f.type.c_str(), f.channel.c_str(), f.onset_s,
+                  f.detected_by.empty() ? "" : (" (alarm on " + f.detected_by + " instead)").c_str());
+  }
+  int total = 0;
+  std::string list;
+  for (const auto& f : false_alarms) {
+    total += f.count;
+    if (f.count) list += (list.empty() ? "" : ", ") + f.channel + " " + std::to_string(f.count);
+  }
+  std::printf("false alarms: %d%s%s%s\n", total, list.empty() ? "" : " (", list.c_str(), list.empty() ? "" : ")");
+}
+
+}  // namespace helisim::tools
