@@ -30,6 +30,7 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
   if (log.rows() == 0 || channels.empty()) return paths;
   const std::vector<double>& t = log.Column("t");
   for (const auto& ch : channels) {
+    if (ch.size() > 5 && ch.compare(ch.size() - 5, 5, ".flat") == 0) continue;  // drawn with its channel
     std::vector<const sim::FaultOutcome*> mine;
     for (const auto& f : faults)
       if (f.channel == ch) mine.push_back(&f);
@@ -88,6 +89,34 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
       b.shades.push_back({f->onset_s, f->end_s, ""});
     }
     fig.panels = {a, b};
+    // the channel's frozen-sensor twin, when the monitor has one
+    const std::string flat = ch + ".flat";
+    if (log.Has("res_" + flat)) {
+      plot::Panel c;
+      c.title = "(c) frozen-sensor residual of " + ch + ": 1 / (R averaged over the collapse window)";
+      c.xlabel = "t (s)";
+      c.ylabel = "1 / mean R (-)";
+      c.log_y = true;
+      plot::Series fs;
+      fs.label = flat;
+      fs.x = t;
+      fs.y = log.Column(StatColumn(log, flat));
+      fs.color = 5;
+      c.series.push_back(fs);
+      const double hf = ThresholdOf(thresholds, flat);
+      if (std::isfinite(hf)) c.hlines.push_back({hf, "threshold", 1, true});
+      c.shades = b.shades;
+      c.vlines = b.vlines;
+      fig.panels.push_back(c);
+      plot::Series fa;
+      fa.label = "alarm_" + flat;
+      fa.x = t;
+      fa.y = log.Column("alarm_" + flat);
+      fa.style = plot::Style::kStep;
+      fa.color = 5;
+      fa.dashed = true;
+      fig.panels[1].series.push_back(fa);
+    }
     paths.push_back(dir + "/fdi_" + ch + ".png");
     plot::SavePng(fig, paths.back());
   }
@@ -95,27 +124,32 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
     plot::Figure fig;
     fig.title = "FDI residuals over their thresholds" + tag;
     fig.panel_height = 420;
-    plot::Panel p;
-    p.title = "statistic / threshold of every channel (an alarm needs > 1 inside the envelope)";
-    p.xlabel = "t (s)";
-    p.ylabel = "statistic / threshold (-)";
-    p.log_y = true;
-    int color = 0;
-    for (const auto& ch : channels) {
-      const double h = ThresholdOf(thresholds, ch);
-      if (!std::isfinite(h) || h <= 0) continue;
-      plot::Series s;
-      s.label = ch;
-      s.x = t;
-      s.y = log.Column(StatColumn(log, ch));
-      for (double& v : s.y) v /= h;
-      s.color = color++;
-      p.series.push_back(s);
+    for (int flat = 0; flat < 2; ++flat) {
+      plot::Panel p;
+      p.title = flat ? "frozen-sensor residuals <channel>.flat: statistic / threshold"
+                     : "residuals: statistic / threshold of every channel (an alarm needs > 1 inside the envelope)";
+      p.xlabel = "t (s)";
+      p.ylabel = "statistic / threshold (-)";
+      p.log_y = true;
+      int color = 0;
+      for (const auto& ch : channels) {
+        const bool is_flat = ch.size() > 5 && ch.compare(ch.size() - 5, 5, ".flat") == 0;
+        if (is_flat != (flat == 1)) continue;
+        const double h = ThresholdOf(thresholds, ch);
+        if (!std::isfinite(h) || h <= 0) continue;
+        plot::Series s;
+        s.label = ch;
+        s.x = t;
+        s.y = log.Column(StatColumn(log, ch));
+        for (double& v : s.y) v /= h;
+        s.color = color++;
+        p.series.push_back(s);
+      }
+      p.hlines.push_back({1.0, "threshold", -1, true});
+      for (const auto& f : faults) p.shades.push_back({f.onset_s, f.end_s, p.shades.empty() ? "fault active" : ""});
+      if (!p.series.empty()) fig.panels.push_back(p);
     }
-    p.hlines.push_back({1.0, "threshold", -1, true});
-    for (const auto& f : faults) p.shades.push_back({f.onset_s, f.end_s, p.shades.empty() ? "fault active" : ""});
-    if (!p.series.empty()) {
-      fig.panels = {p};
+    if (!fig.panels.empty()) {
       paths.push_back(dir + "/fdi_overview.png");
       plot::SavePng(fig, paths.back());
     }
