@@ -176,7 +176,39 @@ struct Residual {
   long quiet = 0;
 };
 
+// The outputs of a bank in monitor order: each model's outputs in turn.
+std::vector<std::string> BankOutputs(const Bank& bank) {
+  std::vector<std::string> outputs;
+  for (const auto& m : bank.models)
+    for (const auto& name : m.outputs) outputs.push_back(name);
+  return outputs;
+}
+
+// The configured residuals, or the defaults: the global chi-square, else one per output.
+std::vector<ResidualSpec> ResidualSpecs(const std::vector<std::string>& outputs, const MonitorConfig& config) {
+  std::vector<ResidualSpec> specs = config.residuals;
+  if (specs.empty()) {
+    if (config.structure == BankStructure::kGlobal) {
+      specs.push_back({"global", outputs, {}, 1});
+    } else {
+      for (const auto& name : outputs) specs.push_back({name, {}, {}, 1});
+    }
+  }
+  return specs;
+}
+
 }  // namespace
+
+bool IsCollapseResidual(const std::string& channel) {
+  const std::string suffix = kCollapseSuffix;
+  return channel.size() > suffix.size() && channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::vector<std::string> ResidualChannels(const Bank& bank, const MonitorConfig& config) {
+  std::vector<std::string> names;
+  for (const auto& spec : ResidualSpecs(BankOutputs(bank), config)) names.push_back(spec.channel);
+  return names;
+}
 
 std::string BankStructureName(BankStructure s) {
   switch (s) {
@@ -327,14 +359,7 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
   };
 
   // residual specifications
-  std::vector<ResidualSpec> specs = config.residuals;
-  if (specs.empty()) {
-    if (st == BankStructure::kGlobal) {
-      specs.push_back({"global", outputs, {}, 1});
-    } else {
-      for (const auto& name : outputs) specs.push_back({name, {}, {}, 1});
-    }
-  }
+  const std::vector<ResidualSpec> specs = ResidualSpecs(outputs, config);
   if (st == BankStructure::kGlobal && specs.size() != 1)
     throw MonitorConfigError("monitor: the global structure has exactly one residual, got " +
                              std::to_string(specs.size()));

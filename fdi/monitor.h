@@ -152,6 +152,15 @@ struct MonitorEvent {
   std::string detail;   ///< e.g. "R = 41.2 > 25 (threshold)" or the violated envelope limit
 };
 
+/// Name suffix of a collapse residual ("gyro_x.flat"), and whether a residual channel has it.
+inline constexpr const char* kCollapseSuffix = ".flat";
+bool IsCollapseResidual(const std::string& channel);
+
+/// The residual channels a monitor of this bank and configuration has, in the order of
+/// FdiMonitor::residual_channels(), without building its observers (for log columns and
+/// calibrators). It does not validate: the constructor does.
+std::vector<std::string> ResidualChannels(const Bank& bank, const MonitorConfig& config);
+
 /// Default weight m of output j of a model: 1 / (variance of its one-step prediction error, raw
 /// units), from the model's innovation_covariance when present (S_jj scale_j^2), else from its
 /// identification fit ((1 - one_step_vaf / 100) scale_j^2, floored at 1e-6 scale_j^2), else

@@ -26,8 +26,7 @@ RunRecord FlyCampaignRun(const Campaign& c, const RunPlan& plan, const RunContex
     opt.stop = ctx.stop;
     std::unique_ptr<fdi::ThresholdCalibrator> cal;
     if (plan.calibration && ctx.calibrator && s.fdi.enabled) {
-      const fdi::FdiMonitor probe(s.fdi.bank, s.fdi.monitor, s.dt());
-      cal = std::make_unique<fdi::ThresholdCalibrator>(probe.residual_channels(), s.dt());
+      cal = std::make_unique<fdi::ThresholdCalibrator>(fdi::ResidualChannels(s.fdi.bank, s.fdi.monitor), s.dt());
       opt.calibrator = cal.get();
     }
     std::unique_ptr<TrainingCsvWriter> training;

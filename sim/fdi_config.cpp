@@ -89,7 +89,7 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
       for (const auto& model : f.bank.models)
         for (const auto& o : model.outputs) {
           fdi::ResidualSpec spec;
-          spec.channel = o + ".flat";
+          spec.channel = o + fdi::kCollapseSuffix;
           spec.outputs = {o};
           // at least kMinCollapseSamples samples: a slow sensor (GPS at 10 Hz) needs a longer window
           spec.smoothing = std::max(kMinCollapseSamples, samples(collapse_s, model.dt));
@@ -176,8 +176,10 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
   }
 }
 
-FdiSection LoadFdiConfigFile(const std::string& path, const fdi::Bank& bank, double sample_dt) {
+FdiSection LoadFdiConfigFile(const std::string& path, const fdi::Bank& bank, double sample_dt,
+                             bool* explicit_detector) {
   YamlMap m = YamlMap::LoadFile(path);
+  if (explicit_detector) *explicit_detector = m.Has("detector");
   FdiSection f;
   if (m.Has("bank")) m.Fail("bank", "the bank comes from the command line in helisim fdi; remove this key");
   ReadFdiSection(m, sample_dt, &f, &bank);

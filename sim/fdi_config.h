@@ -17,8 +17,11 @@ namespace helisim::sim {
 /// `require_bank`: false for a stand-alone config file whose bank comes from the command line.
 void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Bank* bank_override = nullptr);
 
-/// The section from a stand-alone YAML file (keys as in a scenario's fdi:, `bank` optional).
-FdiSection LoadFdiConfigFile(const std::string& path, const fdi::Bank& bank, double sample_dt);
+/// The section from a stand-alone YAML file (keys as in a scenario's fdi: except `bank`). With
+/// `explicit_detector`, tells whether the file set fdi.detector (a thresholds file applied later
+/// must then agree with it, see ApplyThresholdFile).
+FdiSection LoadFdiConfigFile(const std::string& path, const fdi::Bank& bank, double sample_dt,
+                             bool* explicit_detector = nullptr);
 
 /// Applies a thresholds file (helisim calibrate) to a monitor configuration: its thresholds, and its
 /// detector and structure, which must agree with a detector/structure the configuration set

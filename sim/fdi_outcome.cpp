@@ -9,28 +9,35 @@
 
 namespace helisim::sim {
 
+int FdiTrace::NameIndex(const std::string& name) {
+  for (size_t i = 0; i < names_.size(); ++i)
+    if (names_[i] == name) return static_cast<int>(i);
+  names_.push_back(name);
+  return static_cast<int>(names_.size()) - 1;
+}
+
 void FdiTrace::Record(const fdi::FdiMonitor& monitor, const std::array<uint8_t, sensors::kNumChannels>& labels) {
   if (residuals_.empty()) {
+    // the names a residual can isolate, looked up once: per sample only indices are stored
     residuals_ = monitor.residual_channels();
-    outputs_ = monitor.output_names();
     alarm_.resize(residuals_.size());
     stat_.resize(residuals_.size());
     iso_.resize(residuals_.size());
     label_.resize(sensors::kNumChannels);
+    for (const auto& name : monitor.output_names()) output_name_.push_back(static_cast<int16_t>(NameIndex(name)));
+    for (const auto& name : residuals_) residual_name_.push_back(static_cast<int16_t>(NameIndex(name)));
+    used_.assign(names_.size(), 0);
   }
   for (size_t r = 0; r < residuals_.size(); ++r) {
     alarm_[r].push_back(static_cast<uint8_t>(monitor.alarm()[r]));
     stat_[r].push_back(static_cast<float>(monitor.persistent_statistic()[static_cast<Eigen::Index>(r)]));
     const int o = monitor.isolated_output()[r];
-    const std::string& name = o >= 0 ? outputs_[static_cast<size_t>(o)] : residuals_[r];
-    int idx = -1;
-    for (size_t i = 0; i < names_.size(); ++i)
-      if (names_[i] == name) idx = static_cast<int>(i);
-    if (idx < 0) {
-      names_.push_back(name);
-      idx = static_cast<int>(names_.size()) - 1;
+    const int16_t idx = o >= 0 ? output_name_[static_cast<size_t>(o)] : residual_name_[r];
+    iso_[r].push_back(idx);
+    if (!used_[static_cast<size_t>(idx)]) {
+      used_[static_cast<size_t>(idx)] = 1;
+      use_order_.push_back(idx);
     }
-    iso_[r].push_back(static_cast<int16_t>(idx));
   }
   for (int c = 0; c < sensors::kNumChannels; ++c) label_[c].push_back(labels[c]);
   ++samples_;
@@ -41,7 +48,7 @@ void FdiTrace::Outcomes(const std::vector<sensors::FaultSpec>& faults, double t0
   constexpr auto kAlarm = static_cast<uint8_t>(fdi::AlarmLevel::kAlarm);
   const long n = samples_;
   const size_t nr = residuals_.size();
-  auto name_index = [&](const std::string& ch) {
+  auto name_index = [&](const std::string& ch) {  // -1: no residual names this channel
     for (size_t i = 0; i < names_.size(); ++i)
       if (names_[i] == ch) return static_cast<int>(i);
     return -1;
@@ -59,7 +66,7 @@ void FdiTrace::Outcomes(const std::vector<sensors::FaultSpec>& faults, double t0
       for (long k = k0; k < n && t0 + static_cast<double>(k) * dt < f.start + f.duration - 1e-9; ++k) {
         for (size_t r = 0; r < nr; ++r) {
           const bool mine = own >= 0 && iso_[r][k] == own;
-          if (mine && std::isfinite(stat_[r][k]) && residuals_[r] == o.channel)
+          if (mine && std::isfinite(stat_[r][k]) && residual_name_[r] == own)
             o.peak_statistic = std::max(o.peak_statistic, static_cast<double>(stat_[r][k]));
           if (alarm_[r][k] != kAlarm) continue;
           if (o.detected_by.empty()) o.detected_by = names_[static_cast<size_t>(iso_[r][k])];
@@ -87,23 +94,53 @@ void FdiTrace::Outcomes(const std::vector<sensors::FaultSpec>& faults, double t0
       }
     }
   }
+  // one entry per channel some residual isolated, in the order they were first isolated
   false_alarms->clear();
-  for (size_t i = 0; i < names_.size(); ++i) false_alarms->push_back({names_[i], 0, 0.0});
+  std::vector<int> slot(names_.size(), -1);
+  for (int16_t idx : use_order_) {
+    slot[static_cast<size_t>(idx)] = static_cast<int>(false_alarms->size());
+    false_alarms->push_back({names_[static_cast<size_t>(idx)], 0, 0.0});
+  }
+  std::vector<int> channel_of(names_.size(), -1);  // sensors::Channel of each name, -1 if none
+  for (size_t i = 0; i < names_.size(); ++i)
+    if (const auto c = sensors::ParseChannel(names_[i])) channel_of[i] = *c;
   for (size_t r = 0; r < nr; ++r) {
     uint8_t prev = 0;
     for (long k = 0; k < n; ++k) {
       const int idx = iso_[r][k];
-      const auto c = sensors::ParseChannel(names_[static_cast<size_t>(idx)]);
+      const int c = channel_of[static_cast<size_t>(idx)];
       const uint8_t a = alarm_[r][k];
-      if (!(c && excused[*c][k] != 0)) {
-        ChannelFalseAlarms& fa = (*false_alarms)[static_cast<size_t>(idx)];
+      if (!(c >= 0 && excused[c][k] != 0)) {
+        ChannelFalseAlarms& fa = (*false_alarms)[static_cast<size_t>(slot[static_cast<size_t>(idx)])];
         if (a == kAlarm && prev != kAlarm) ++fa.count;
-        if (std::isfinite(stat_[r][k]) && residuals_[r] == fa.channel)
+        if (std::isfinite(stat_[r][k]) && residual_name_[r] == idx)
           fa.peak_statistic = std::max(fa.peak_statistic, static_cast<double>(stat_[r][k]));
       }
       prev = a;
     }
   }
+}
+
+void AppendFdiLogColumns(const std::vector<std::string>& residual_channels, bool with_statistic,
+                         std::vector<LogColumn>* columns) {
+  for (const auto& ch : residual_channels) {
+    columns->push_back({"res_" + ch, "-", "FDI residual R_k (seed paper eq. 4.1) of the channel at t"});
+    if (with_statistic)
+      columns->push_back({"stat_" + ch, "-", "FDI detector statistic of the channel at t (compared with its threshold)"});
+    columns->push_back({"alarm_" + ch, "0/1/2", "FDI state of the channel at t: 0 none, 1 warning (outside the envelope), 2 alarm"});
+  }
+  columns->push_back({"fdi_envelope", "0/1", "1 while the vehicle is inside the identification envelope"});
+}
+
+void WriteFdiLogValues(const fdi::FdiMonitor& monitor, bool with_statistic, std::vector<double>* row, size_t* i) {
+  const bool have = monitor.samples() > 0;
+  for (size_t r = 0; r < monitor.residual_channels().size(); ++r) {
+    const auto e = static_cast<Eigen::Index>(r);
+    (*row)[(*i)++] = have ? monitor.residual()[e] : std::nan("");
+    if (with_statistic) (*row)[(*i)++] = have ? monitor.statistic()[e] : std::nan("");
+    (*row)[(*i)++] = have ? static_cast<double>(monitor.alarm()[r]) : 0.0;
+  }
+  (*row)[(*i)++] = monitor.inside_envelope() ? 1.0 : 0.0;
 }
 
 std::string FdiOutcomeJson(const std::vector<FaultOutcome>& faults, const std::vector<ChannelFalseAlarms>& false_alarms) {

@@ -23,6 +23,7 @@
 #include "fdi/monitor.h"
 #include "sensors/faults.h"
 #include "sensors/measurement.h"
+#include "sim/log.h"
 #include "sim/run.h"
 
 namespace helisim::sim {
@@ -41,15 +42,27 @@ class FdiTrace {
   long samples() const { return samples_; }
 
  private:
+  int NameIndex(const std::string& name);
   std::vector<std::string> names_;     // isolated channel names, in first-seen order
   std::vector<std::vector<int16_t>> iso_;    // [residual][sample]: index into names_ (global: varies)
-  std::vector<std::string> outputs_;
+  std::vector<int16_t> output_name_;         // monitor output -> index into names_
+  std::vector<int16_t> residual_name_;       // residual -> index into names_ of its own name
+  std::vector<char> used_;                   // per name: isolated by some residual at some sample
+  std::vector<int16_t> use_order_;           // names in the order they were first isolated
   std::vector<std::string> residuals_;
   std::vector<std::vector<uint8_t>> alarm_;  // [residual][sample]
   std::vector<std::vector<float>> stat_;     // [residual][sample], persistent statistic
   std::vector<std::vector<uint8_t>> label_;  // [channel][sample]
   long samples_ = 0;
 };
+
+/// The FDI columns of a log, shared by the loop and `helisim fdi`: per residual channel res_<ch>,
+/// stat_<ch> (with `with_statistic`, i.e. CUSUM or GLR) and alarm_<ch>; then fdi_envelope.
+void AppendFdiLogColumns(const std::vector<std::string>& residual_channels, bool with_statistic,
+                         std::vector<LogColumn>* columns);
+/// Writes those columns' values after monitor.Step() into row[*i ...] and advances *i; before the
+/// first Step() the residuals and statistics are NaN and the alarms 0.
+void WriteFdiLogValues(const fdi::FdiMonitor& monitor, bool with_statistic, std::vector<double>* row, size_t* i);
 
 /// The "faults" and "false_alarms" members of summary.json (two JSON members, no braces, indented
 /// by two spaces, no trailing comma).

@@ -14,9 +14,22 @@ LogFdiResult RunFdiOnLog(const fdi::LogTable& log, const fdi::Bank& bank, const 
   LogFdiResult res;
   const fdi::RowRange rows = log.SelectTime(o.from_s, o.to_s);
   res.dt = log.CheckUniformTime(rows);
-  fdi::FdiMonitor monitor(bank, config, res.dt);
-  res.residual_channels = monitor.residual_channels();
   const Eigen::MatrixXd t = log.Columns({"t"}, rows);
+  // the envelope's source decides the monitor's configuration, so it is looked at first
+  Eigen::MatrixXd E;
+  if (log.Has("est_vel_x") && log.Has("est_roll")) {
+    E = log.Columns({"est_vel_x", "est_vel_y", "est_vel_z", "est_pitch", "est_roll"}, rows);
+    res.envelope_source = "navigation estimate";
+  } else if (log.Has("vel_x") && log.Has("roll")) {
+    E = log.Columns({"vel_x", "vel_y", "vel_z", "pitch", "roll"}, rows);
+    res.envelope_source = "true state";
+  } else {
+    res.envelope_source = "none (the log has neither est_vel_*/est_roll/est_pitch nor vel_*/roll/pitch)";
+  }
+  fdi::MonitorConfig cfg = config;
+  if (E.size() == 0) cfg.envelope.enabled = false;
+  fdi::FdiMonitor monitor(bank, cfg, res.dt);
+  res.residual_channels = monitor.residual_channels();
   const Eigen::MatrixXd U = log.Columns(monitor.input_names(), rows);
   res.t_first = t(0, 0);
   res.t_last = t(0, t.cols() - 1);
@@ -53,41 +66,16 @@ LogFdiResult RunFdiOnLog(const fdi::LogTable& log, const fdi::Bank& bank, const 
     const std::string col = std::string(sensors::GroupName(g)) + "_new";
     if (log.Has(col)) fresh.push_back({g, log.Columns({col}, rows).row(0)});
   }
-  Eigen::MatrixXd E;
-  if (log.Has("est_vel_x") && log.Has("est_roll")) {
-    E = log.Columns({"est_vel_x", "est_vel_y", "est_vel_z", "est_pitch", "est_roll"}, rows);
-    res.envelope_source = "navigation estimate";
-  } else if (log.Has("vel_x") && log.Has("roll")) {
-    E = log.Columns({"vel_x", "vel_y", "vel_z", "pitch", "roll"}, rows);
-    res.envelope_source = "true state";
-  } else {
-    res.envelope_source = "none (the log has neither est_vel_*/est_roll/est_pitch nor vel_*/roll/pitch)";
-  }
-  fdi::MonitorConfig cfg = config;
-  if (E.size() == 0) cfg.envelope.enabled = false;
-  if (E.size() == 0) monitor = fdi::FdiMonitor(bank, cfg, res.dt);
 
   sensors::FaultInjector injector(o.inject, res.dt, o.seed);
-  std::vector<int> faulty;
-  {
-    std::vector<bool> any(sensors::kNumChannels, false);
-    for (const auto& f : o.inject)
-      for (sensors::Channel c : sensors::ResolveTarget(f.target)) any[c] = true;
-    for (int c = 0; c < sensors::kNumChannels; ++c)
-      if (any[c]) faulty.push_back(c);
-  }
+  const std::vector<int> faulty = FaultyChannels(o.inject);
   const bool stat_cols = cfg.detector.type != fdi::DetectorType::kThreshold;
   std::vector<LogColumn> cols = {{"t", "s", "time of the sample (the log's t)"}};
   for (const auto& n : monitor.input_names()) cols.push_back({n, "", "input in force when the row's samples were taken"});
   for (const auto& n : present_names) cols.push_back({n, "", "recorded channel, after the injected faults"});
   for (int c : faulty)
     cols.push_back({std::string("fault_") + sensors::ChannelName(static_cast<sensors::Channel>(c)), "0/1", "injected fault active"});
-  for (const auto& ch : res.residual_channels) {
-    cols.push_back({"res_" + ch, "-", "FDI residual R_k"});
-    if (stat_cols) cols.push_back({"stat_" + ch, "-", "FDI detector statistic"});
-    cols.push_back({"alarm_" + ch, "0/1/2", "0 none, 1 warning, 2 alarm"});
-  }
-  cols.push_back({"fdi_envelope", "0/1", "inside the identification envelope"});
+  AppendFdiLogColumns(res.residual_channels, stat_cols, &cols);
   if (o.log) o.log->Begin(cols);
   std::vector<double> row(cols.size());
 
@@ -131,12 +119,7 @@ LogFdiResult RunFdiOnLog(const fdi::LogTable& log, const fdi::Bank& bank, const 
       for (Eigen::Index j = 0; j < U.rows(); ++j) row[i++] = U(j, k);
       for (int c : present) row[i++] = rd.value[c];
       for (int c : faulty) row[i++] = labels[c];
-      for (size_t r = 0; r < res.residual_channels.size(); ++r) {
-        row[i++] = monitor.residual()[static_cast<Eigen::Index>(r)];
-        if (stat_cols) row[i++] = monitor.statistic()[static_cast<Eigen::Index>(r)];
-        row[i++] = static_cast<double>(monitor.alarm()[r]);
-      }
-      row[i++] = monitor.inside_envelope() ? 1.0 : 0.0;
+      WriteFdiLogValues(monitor, stat_cols, &row, &i);
       o.log->Row(row);
     }
   }

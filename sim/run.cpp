@@ -197,22 +197,17 @@ std::vector<LogColumn> LogColumnsFor(const Scenario& s) {
   for (int c : FaultyChannels(s))
     cols.push_back({std::string("fault_") + sensors::ChannelName(static_cast<sensors::Channel>(c)), "0/1",
                     "1 where a fault is active on the channel at t"});
-  if (s.fdi.enabled) {
-    const fdi::FdiMonitor probe(s.fdi.bank, s.fdi.monitor, s.dt());
-    const bool stat = s.fdi.monitor.detector.type != fdi::DetectorType::kThreshold;
-    for (const auto& ch : probe.residual_channels()) {
-      cols.push_back({"res_" + ch, "-", "FDI residual R_k (seed paper eq. 4.1) of the channel at t"});
-      if (stat) cols.push_back({"stat_" + ch, "-", "FDI detector statistic of the channel at t (compared with its threshold)"});
-      cols.push_back({"alarm_" + ch, "0/1/2", "FDI state of the channel at t: 0 none, 1 warning (outside the envelope), 2 alarm"});
-    }
-    cols.push_back({"fdi_envelope", "0/1", "1 while the vehicle is inside the identification envelope"});
-  }
+  if (s.fdi.enabled)
+    AppendFdiLogColumns(fdi::ResidualChannels(s.fdi.bank, s.fdi.monitor),
+                        s.fdi.monitor.detector.type != fdi::DetectorType::kThreshold, &cols);
   return cols;
 }
 
-std::vector<int> FaultyChannels(const Scenario& s) {
+std::vector<int> FaultyChannels(const Scenario& s) { return FaultyChannels(s.faults); }
+
+std::vector<int> FaultyChannels(const std::vector<sensors::FaultSpec>& faults) {
   std::vector<bool> any(sensors::kNumChannels, false);
-  for (const auto& f : s.faults)
+  for (const auto& f : faults)
     for (sensors::Channel c : sensors::ResolveTarget(f.target)) any[c] = true;
   std::vector<int> out;
   for (int i = 0; i < sensors::kNumChannels; ++i)
@@ -315,6 +310,7 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
     }
   }
   FdiTrace fdi_trace;  // per tick alarms, statistics and labels, for the outcomes
+  const bool fdi_statistic_columns = s.fdi.monitor.detector.type != fdi::DetectorType::kThreshold;
 
   const std::vector<LogColumn> columns = LogColumnsFor(s);
   const std::vector<int> faulty = FaultyChannels(s);
@@ -564,17 +560,7 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
       for (int j = 0; j < 3; ++j) row[i++] = nav.v_W[j];
       for (int j = 0; j < 3; ++j) row[i++] = nav.p_W[j];
       for (int c : faulty) row[i++] = labels[c];
-      if (monitor) {
-        const bool stat = s.fdi.monitor.detector.type != fdi::DetectorType::kThreshold;
-        const auto n = monitor->residual_channels().size();
-        for (size_t r = 0; r < n; ++r) {
-          const bool have = monitor->samples() > 0;
-          row[i++] = have ? monitor->residual()[static_cast<Eigen::Index>(r)] : std::nan("");
-          if (stat) row[i++] = have ? monitor->statistic()[static_cast<Eigen::Index>(r)] : std::nan("");
-          row[i++] = have ? static_cast<double>(monitor->alarm()[r]) : 0.0;
-        }
-        row[i++] = monitor->inside_envelope() ? 1.0 : 0.0;
-      }
+      if (monitor) WriteFdiLogValues(*monitor, fdi_statistic_columns, &row, &i);
       options.log->Row(row);
       timer.Lap(&result.stage.log);
     }

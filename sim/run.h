@@ -99,8 +99,9 @@ struct RunOptions {
 /// The columns of this scenario's log.csv: the state columns of LogColumns(), the sensor
 /// readings, the fresh flags, the navigation estimate, and fault_<channel> for every faulty channel.
 std::vector<LogColumn> LogColumnsFor(const Scenario& scenario);
-/// Channels (sensors::Channel) that some fault of the scenario targets, in channel order.
+/// Channels (sensors::Channel) that some fault of the scenario (or of the list) targets, in channel order.
 std::vector<int> FaultyChannels(const Scenario& scenario);
+std::vector<int> FaultyChannels(const std::vector<sensors::FaultSpec>& faults);
 
 /// Flies the scenario. Simulated crashes, divergence and integrator failures are outcomes in the
 /// result, not exceptions. Throws SetupError if trim or controller design fail, OutputError if the

@@ -51,9 +51,7 @@ fdi::MonitorConfig ConfigOf(const std::string& config_file, const std::string& t
   fdi::MonitorConfig c;
   *explicit_detector = false;
   if (!config_file.empty()) {
-    const sim::FdiSection f = sim::LoadFdiConfigFile(config_file, bank, dt);
-    c = f.monitor;
-    *explicit_detector = sim::YamlMap::LoadFile(config_file).Has("detector");
+    c = sim::LoadFdiConfigFile(config_file, bank, dt, explicit_detector).monitor;
   }
   if (!thresholds.empty()) sim::ApplyThresholdFile(thresholds, *explicit_detector, &c);
   return c;
@@ -153,11 +151,11 @@ int DoCalibrate(const CalibrateArgs& a) {
       sim::RunFdiOnLog(log, bank, config, opt);
     }
   };
-  const fdi::FdiMonitor probe(bank, config, dt);
+  const std::vector<std::string> channels = fdi::ResidualChannels(bank, config);
   fdi::CalibrationOptions co;
   co.false_alarms_per_hour = a.rate;
   co.margin = a.margin;
-  fdi::ThresholdCalibrator first(probe.residual_channels(), dt);
+  fdi::ThresholdCalibrator first(channels, dt);
   pass(&first);
   fdi::CalibrationReport report = first.Calibrate(co);
   if (config.detector.type != fdi::DetectorType::kThreshold) {
@@ -166,7 +164,7 @@ int DoCalibrate(const CalibrateArgs& a) {
     config.thresholds.clear();
     for (const auto& ch : report.channels)
       config.thresholds.push_back({ch.channel, std::numeric_limits<double>::max(), ch.mean, ch.stddev > 0 ? ch.stddev : 1.0});
-    fdi::ThresholdCalibrator second(probe.residual_channels(), dt);
+    fdi::ThresholdCalibrator second(channels, dt);
     pass(&second);
     report = second.Calibrate(co);
   }

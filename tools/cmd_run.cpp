@@ -73,8 +73,8 @@ int DoRun(const RunArgs& a) {
   std::vector<std::string> plots;
   if (!a.no_plots) plots = WriteRunPlots(sc, memory, a.out);
   if (!a.no_plots && r.fdi) {
-    const fdi::FdiMonitor probe(sc.fdi.bank, sc.fdi.monitor, sc.dt());
-    const auto more = WriteFdiPlots(memory, probe.residual_channels(), sc.fdi.monitor.thresholds, r.faults, r.false_alarms,
+    const auto more = WriteFdiPlots(memory, fdi::ResidualChannels(sc.fdi.bank, sc.fdi.monitor), sc.fdi.monitor.thresholds,
+                                    r.faults, r.false_alarms,
                                     a.out, " - " + sc.name + " (seed " + std::to_string(sc.seed) + ")");
     plots.insert(plots.end(), more.begin(), more.end());
   }

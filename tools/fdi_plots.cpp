@@ -30,7 +30,7 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
   if (log.rows() == 0 || channels.empty()) return paths;
   const std::vector<double>& t = log.Column("t");
   for (const auto& ch : channels) {
-    if (ch.size() > 5 && ch.compare(ch.size() - 5, 5, ".flat") == 0) continue;  // drawn with its channel
+    if (fdi::IsCollapseResidual(ch)) continue;  // drawn with its channel
     std::vector<const sim::FaultOutcome*> mine;
     for (const auto& f : faults)
       if (f.channel == ch) mine.push_back(&f);
@@ -90,7 +90,7 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
     }
     fig.panels = {a, b};
     // the channel's frozen-sensor twin, when the monitor has one
-    const std::string flat = ch + ".flat";
+    const std::string flat = ch + fdi::kCollapseSuffix;
     if (log.Has("res_" + flat)) {
       plot::Panel c;
       c.title = "(c) frozen-sensor residual of " + ch + ": 1 / (R averaged over the collapse window)";
@@ -133,8 +133,7 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
       p.log_y = true;
       int color = 0;
       for (const auto& ch : channels) {
-        const bool is_flat = ch.size() > 5 && ch.compare(ch.size() - 5, 5, ".flat") == 0;
-        if (is_flat != (flat == 1)) continue;
+        if (fdi::IsCollapseResidual(ch) != (flat == 1)) continue;
         const double h = ThresholdOf(thresholds, ch);
         if (!std::isfinite(h) || h <= 0) continue;
         plot::Series s;
