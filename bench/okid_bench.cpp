@@ -8,29 +8,14 @@
 #include <map>
 #include <random>
 
+#include "bench/bench_util.h"
 #include "fdi/okid.h"
 
 namespace {
 
 using helisim::fdi::Experiment;
 
-class Gauss {
- public:
-  explicit Gauss(std::uint64_t seed) : e_(seed) {}
-  double operator()() {
-    const double u1 = (static_cast<double>(e_() >> 11) + 1.0) * 0x1.0p-53;
-    const double u2 = static_cast<double>(e_() >> 11) * 0x1.0p-53;
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-  Eigen::MatrixXd Matrix(Eigen::Index r, Eigen::Index c) {
-    Eigen::MatrixXd M(r, c);
-    for (Eigen::Index i = 0; i < M.size(); ++i) M.data()[i] = (*this)();
-    return M;
-  }
-
- private:
-  std::mt19937_64 e_;
-};
+using helisim::bench::Gauss;
 
 const Experiment& Data(Eigen::Index samples) {
   static std::map<Eigen::Index, Experiment> cache;

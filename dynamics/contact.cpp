@@ -108,7 +108,7 @@ SkidParams SkidParamsFor(const VehicleParams& vehicle, SkidParams base) {
   return base;
 }
 
-std::vector<Eigen::Vector3d> SkidPoints_B(const SkidParams& p) {
+std::array<Eigen::Vector3d, 4> SkidPoints_B(const SkidParams& p) {
   return {Eigen::Vector3d(p.skid_x_front, -p.skid_y, p.skid_height),
           Eigen::Vector3d(p.skid_x_front, p.skid_y, p.skid_height),
           Eigen::Vector3d(p.skid_x_rear, -p.skid_y, p.skid_height),

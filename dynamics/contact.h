@@ -22,6 +22,7 @@
 /// fastest eigenvalue a step size must resolve.
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -108,7 +109,7 @@ struct ContactResult {
 
 /// Body-frame positions r_i of the four contact points, order: front-left, front-right,
 /// rear-left, rear-right (FRD, m).
-std::vector<Eigen::Vector3d> SkidPoints_B(const SkidParams& p);
+std::array<Eigen::Vector3d, 4> SkidPoints_B(const SkidParams& p);
 
 /// The skid contact wrench at state x (equations in the file comment). Uses x's position,
 /// attitude (normalised here), body velocity and body rate only. Points without ground below

@@ -162,6 +162,7 @@ struct Residual {
   bool chi2 = false;
   Eigen::MatrixXd S_inv;       // chi2: inverse innovation covariance of the terms (scaled units)
   Eigen::VectorXd S_diag, e;   // chi2: diagonal, scaled errors
+  Eigen::VectorXd S_inv_e;     // chi2: S^-1 e (preallocated: no allocation per sample)
   Eigen::VectorXd inv_scale;   // chi2: per term 1 / output_scale
   int smoothing = 1;
   bool collapse = false;
@@ -443,6 +444,7 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
       r.S_inv = S.llt().solve(Eigen::MatrixXd::Identity(nt, nt));
       r.S_diag = S.diagonal();
       r.e = Eigen::VectorXd::Zero(nt);
+      r.S_inv_e = Eigen::VectorXd::Zero(nt);
       r.inv_scale.resize(nt);
       for (Eigen::Index a = 0; a < nt; ++a) r.inv_scale(a) = 1.0 / m.output_scale(r.terms[a].model_output);
     }
@@ -518,7 +520,8 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
     if (r.chi2) {
       for (std::size_t t = 0; t < r.terms.size(); ++t)
         r.e(t) = observers[r.terms[t].observer].err_raw(r.terms[t].model_output) * r.inv_scale(t);
-      R = r.e.dot(r.S_inv * r.e);
+      r.S_inv_e.noalias() = r.S_inv * r.e;
+      R = r.e.dot(r.S_inv_e);
       Eigen::Index best = 0;
       (r.e.array().square() / r.S_diag.array()).maxCoeff(&best);
       if (r.level == AlarmLevel::kNone) isolated[i] = r.terms[best].output;  // frozen while declared
@@ -546,31 +549,34 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
     }
   }
 
-  // 4. envelope
+  // 4. envelope (the text of the violated limits is only built for the events that quote it)
   bool now_inside = true;
-  std::string violated;
-  if (config.envelope.enabled) {
-    const EnvelopeLimits& L = config.envelope;
-    const double vals[4] = {env.horizontal_speed, std::abs(env.vertical_speed), std::abs(env.pitch),
-                            std::abs(env.roll)};
-    const double lims[4] = {L.max_horizontal_speed, L.max_vertical_speed, L.max_pitch, L.max_roll};
-    const char* names[4] = {"horizontal speed", "vertical speed", "pitch", "roll"};
-    const char* units[4] = {" m/s", " m/s", " rad", " rad"};
+  const EnvelopeLimits& L = config.envelope;
+  const double env_vals[4] = {env.horizontal_speed, std::abs(env.vertical_speed), std::abs(env.pitch),
+                              std::abs(env.roll)};
+  const double env_lims[4] = {L.max_horizontal_speed, L.max_vertical_speed, L.max_pitch, L.max_roll};
+  static const char* const kEnvNames[4] = {"horizontal speed", "vertical speed", "pitch", "roll"};
+  if (L.enabled) {
     for (int i = 0; i < 4; ++i) {
-      if (!std::isfinite(vals[i]))
-        throw InputError(std::string("monitor: envelope ") + names[i] + " is not finite at sample " + std::to_string(k));
-      if (vals[i] > lims[i]) {
-        now_inside = false;
-        violated += (violated.empty() ? "" : ", ") + std::string(names[i]) + " " + Num(vals[i]) + units[i] + " > " +
-                    Num(lims[i]) + units[i];
-      }
+      if (!std::isfinite(env_vals[i]))
+        throw InputError(std::string("monitor: envelope ") + kEnvNames[i] + " is not finite at sample " + std::to_string(k));
+      if (env_vals[i] > env_lims[i]) now_inside = false;
     }
   }
+  auto violated = [&]() {
+    static const char* const kUnits[4] = {" m/s", " m/s", " rad", " rad"};
+    std::string v;
+    for (int i = 0; i < 4 && L.enabled; ++i)
+      if (env_vals[i] > env_lims[i])
+        v += (v.empty() ? "" : ", ") + std::string(kEnvNames[i]) + " " + Num(env_vals[i]) + kUnits[i] + " > " +
+             Num(env_lims[i]) + kUnits[i];
+    return v;
+  };
   if (now_inside != inside) {
     if (now_inside)
       Event("envelope_entry", "", "back inside the identification envelope");
     else
-      Event("envelope_exit", "", violated);
+      Event("envelope_exit", "", violated());
     inside = now_inside;
   }
 
@@ -581,14 +587,11 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
     raw_detect[i] = !warm && r.has_threshold && persistent(i) > r.threshold;  // NaN compares false
   }
   const std::size_t nr = residuals.size();
+  const std::size_t detecting = static_cast<std::size_t>(std::count(raw_detect.begin(), raw_detect.end(), 1));
   for (std::size_t i = 0; i < nr; ++i) {
     Residual& r = residuals[i];
-    bool d = raw_detect[i];
-    if (generalized) {
-      d = !raw_detect[i] && nr > 1;
-      for (std::size_t j = 0; j < nr && d; ++j)
-        if (j != i && !raw_detect[j]) d = false;
-    }
+    // generalized: channel i is the one whose residual is quiet while every other one detects
+    const bool d = generalized ? !raw_detect[i] && nr > 1 && detecting == nr - 1 : raw_detect[i] != 0;
     auto detail = [&]() {
       std::string s;
       if (generalized) {
@@ -609,7 +612,7 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
             Event("fdi_alarm", r.channel, detail());
           } else {
             r.level = AlarmLevel::kWarning;
-            Event("fdi_warning", r.channel, detail() + "; outside the envelope: " + violated);
+            Event("fdi_warning", r.channel, detail() + "; outside the envelope: " + violated());
           }
         }
         break;
@@ -737,13 +740,11 @@ double ResidualDetector::Persistent(double s) {
 struct GeneralizedObservers::Impl {
   StateSpaceModel model;
   std::vector<Observer> observers;
-  std::vector<Eigen::VectorXd> predictions;
 };
 
 GeneralizedObservers::GeneralizedObservers(const StateSpaceModel& full_model) : impl_(std::make_unique<Impl>()) {
   impl_->model = full_model;
   impl_->observers = MakeGeneralizedObservers(full_model);
-  for (auto& o : impl_->observers) impl_->predictions.push_back(o.pred_raw);
 }
 GeneralizedObservers::~GeneralizedObservers() = default;
 GeneralizedObservers::GeneralizedObservers(GeneralizedObservers&&) noexcept = default;
@@ -756,16 +757,13 @@ void GeneralizedObservers::Step(const Eigen::VectorXd& u, const Eigen::VectorXd&
   if (u.size() != static_cast<Eigen::Index>(m.inputs.size()) || y.size() != static_cast<Eigen::Index>(m.outputs.size()))
     throw InputError("generalized observers: wrong number of inputs or outputs");
   if (!u.allFinite() || !y.allFinite()) throw InputError("generalized observers: non-finite input or output");
-  for (std::size_t j = 0; j < impl_->observers.size(); ++j) {
-    impl_->observers[j].Step(u, y);
-    impl_->predictions[j] = impl_->observers[j].pred_raw;
-  }
+  for (auto& o : impl_->observers) o.Step(u, y);
 }
 
 const Eigen::VectorXd& GeneralizedObservers::Prediction(int j) const {
-  if (j < 0 || j >= static_cast<int>(impl_->predictions.size()))
+  if (j < 0 || j >= static_cast<int>(impl_->observers.size()))
     throw std::out_of_range("GeneralizedObservers::Prediction: bad output index");
-  return impl_->predictions[j];
+  return impl_->observers[static_cast<std::size_t>(j)].pred_raw;
 }
 
 }  // namespace helisim::fdi

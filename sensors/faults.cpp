@@ -31,6 +31,8 @@ bool Finite(double v) { return std::isfinite(v); }
 
 const char* FaultTypeName(FaultType t) { return kTypeNames[static_cast<int>(t)]; }
 
+std::vector<std::string> FaultTypeNames() { return {kTypeNames.begin(), kTypeNames.end()}; }
+
 bool ParseFaultType(const std::string& name, FaultType* out) {
   for (size_t i = 0; i < kTypeNames.size(); ++i) {
     if (name == kTypeNames[i]) {

@@ -53,6 +53,8 @@ enum class FaultType { kStuck, kDrift, kMultiplicative, kNoise, kSpikes, kInterm
 
 /// "stuck", "drift", "multiplicative", "noise", "spikes", "intermittent", "delay".
 const char* FaultTypeName(FaultType t);
+/// Every FaultTypeName, in FaultType order (the choices a loader offers).
+std::vector<std::string> FaultTypeNames();
 /// Inverse of FaultTypeName; false if unknown.
 bool ParseFaultType(const std::string& name, FaultType* out);
 

@@ -20,12 +20,10 @@ const std::map<std::string, std::string>& MagnitudeKeys() {
   return k;
 }
 
-std::string FlowText(const YAML::Node& n) {
-  YAML::Emitter em;
-  em.SetMapFormat(YAML::Flow);
-  em.SetSeqFormat(YAML::Flow);
-  em << n;
-  return em.c_str();
+// The seed of sample s of a stream ("run", "calibration"); 63 bits: a scenario seed is a
+// non-negative YAML integer.
+uint64_t RunSeed(uint64_t campaign_seed, const std::string& stream, long sample) {
+  return DeriveSeed(campaign_seed, stream + "." + std::to_string(sample)) >> 1;
 }
 
 ParameterDistribution ReadParameter(YamlMap& params, const std::string& key) {
@@ -77,7 +75,7 @@ ParameterDistribution ReadParameter(YamlMap& params, const std::string& key) {
 FaultTypeSpec ReadFaultType(YamlMap m) {
   FaultTypeSpec t;
   t.where = m.Location("type");
-  t.type = m.Choice("type", "", {"stuck", "drift", "multiplicative", "noise", "spikes", "intermittent", "delay"});
+  t.type = m.Choice("type", "", sensors::FaultTypeNames());
   t.magnitude_key = MagnitudeKeys().at(t.type);
   if (m.Has("magnitudes")) t.magnitudes = m.NumberList("magnitudes", {}, 1, -1e9, 1e9);
   t.label = m.String("label", t.type);
@@ -128,8 +126,7 @@ RunPlan MakePlan(const Campaign& c, long method, long cell, long replicate, long
   p.replicate = replicate;
   p.sample = sample;
   const std::string stream = calibration ? "calibration" : "run";
-  // 63 bits: a scenario seed is a non-negative YAML integer
-  p.seed = DeriveSeed(c.seed, stream + "." + std::to_string(sample)) >> 1;
+  p.seed = RunSeed(c.seed, stream, sample);
   const bool faulty = !calibration && !c.cells[static_cast<size_t>(cell)].fault_free();
   p.overrides.seed = p.seed;
   p.overrides.duration = c.duration;
@@ -407,9 +404,9 @@ Campaign LoadCampaign(const std::string& path) {
   // seeds of evaluation and calibration runs never coincide (distinct streams; checked anyway)
   {
     std::set<uint64_t> eval;
-    for (long s = 0; s < c.runs_per_method(); ++s) eval.insert(DeriveSeed(c.seed, "run." + std::to_string(s)) >> 1);
+    for (long s = 0; s < c.runs_per_method(); ++s) eval.insert(RunSeed(c.seed, "run", s));
     for (long i = 0; i < (c.calibration.enabled ? c.calibration.runs : 0); ++i)
-      if (eval.count((DeriveSeed(c.seed, "calibration." + std::to_string(i)) >> 1)))
+      if (eval.count(RunSeed(c.seed, "calibration", i)))
         top.Fail("seed", "a calibration seed equals an evaluation seed; choose another campaign seed");
   }
   Validate(c);

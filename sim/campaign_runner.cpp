@@ -160,6 +160,7 @@ std::vector<double> CalibrateShare(const Campaign& c, long method, const std::ve
   std::unique_ptr<fdi::ThresholdCalibrator> merged;
   // merge in index order, whatever order the runs end in
   std::vector<std::unique_ptr<fdi::ThresholdCalibrator>> pending(items.size());
+  std::vector<char> done(items.size(), 0);  // a failed run is done with nothing to merge
   std::vector<long> position(static_cast<size_t>(c.calibration.runs), -1);
   for (size_t k = 0; k < items.size(); ++k) position[static_cast<size_t>(items[k])] = static_cast<long>(k);
   size_t next_merge = 0;
@@ -172,29 +173,21 @@ std::vector<double> CalibrateShare(const Campaign& c, long method, const std::ve
         ctx.calibrator = &cal;
         ctx.stop = stop;
         const RunRecord r = fly(c, PlanCalibrationRun(c, method, i), ctx);
-        if (r.status == "interrupted") cal.reset();
-        if (on_run) {
-          // status only: the thread-safe part is the caller's
-        }
-        return Out(i, r.status == "completed" ? std::move(cal) : nullptr);
+        return Out(i, r.status == "completed" ? std::move(cal) : nullptr);  // only completed runs count
       },
       [&](Out&& o) {
-        pending[static_cast<size_t>(position[static_cast<size_t>(o.first)])] = std::move(o.second);
+        const auto k = static_cast<size_t>(position[static_cast<size_t>(o.first)]);
+        pending[k] = std::move(o.second);
+        done[k] = 1;
         if (on_run) on_run("calibration run " + std::to_string(o.first));
-        while (next_merge < pending.size() && (pending[next_merge] || false)) {
+        for (; next_merge < pending.size() && done[next_merge]; ++next_merge) {
+          if (!pending[next_merge]) continue;
           if (!merged) merged = std::move(pending[next_merge]);
           else merged->Merge(*pending[next_merge]);
           pending[next_merge].reset();
-          ++next_merge;
         }
       },
       nullptr);
-  // runs that gave no data (failed) leave holes: merge what is left, in order
-  for (; next_merge < pending.size(); ++next_merge) {
-    if (!pending[next_merge]) continue;
-    if (!merged) merged = std::move(pending[next_merge]);
-    else merged->Merge(*pending[next_merge]);
-  }
   if (stop && stop->load()) throw UsageError("interrupted during calibration (resume to calibrate again)");
   return merged ? merged->Serialize() : std::vector<double>{};
 }

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "fdi/io/model_io.h"
 #include "fdi/io/threshold_io.h"
@@ -35,6 +38,32 @@ std::string DetectorText(const fdi::DetectorParams& d) {
 
 }  // namespace
 
+fdi::Bank CachedModelOrBankFile(const std::string& path) {
+  struct Entry {
+    std::filesystem::file_time_type mtime;
+    std::uintmax_t size = 0;
+    fdi::Bank bank;
+  };
+  static std::mutex mutex;
+  static std::map<std::string, Entry> cache;
+  std::error_code ec;
+  const std::string key = std::filesystem::absolute(path, ec).lexically_normal().string();
+  const auto mtime = std::filesystem::last_write_time(path, ec);
+  const bool stamped = !ec;
+  const auto size = stamped ? std::filesystem::file_size(path, ec) : 0;
+  if (stamped && !ec) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(key);
+    if (it != cache.end() && it->second.mtime == mtime && it->second.size == size) return it->second.bank;
+  }
+  fdi::Bank bank = fdi::ReadModelOrBankFile(path);  // outside the lock: threads parse different files at once
+  if (stamped && !ec) {
+    std::lock_guard<std::mutex> lock(mutex);
+    cache[key] = Entry{mtime, size, bank};
+  }
+  return bank;
+}
+
 void ApplyThresholdFile(const std::string& path, bool explicit_detector, fdi::MonitorConfig* config) {
   const fdi::ThresholdFile file = fdi::ReadThresholdFile(path);
   if (explicit_detector && !SameDetector(file.detector, config->detector))
@@ -56,7 +85,7 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
   } else {
     f.bank_file = m.Resolve(m.RequiredString("bank"));
     try {
-      f.bank = fdi::ReadModelOrBankFile(f.bank_file);
+      f.bank = CachedModelOrBankFile(f.bank_file);
     } catch (const fdi::InputError& e) {
       m.Fail("bank", std::string("cannot read the bank file: ") + e.what());
     }

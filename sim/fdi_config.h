@@ -12,6 +12,11 @@
 
 namespace helisim::sim {
 
+/// fdi::ReadModelOrBankFile, remembered: a file read once is not parsed again while its size and
+/// modification time stay the same (a campaign loads its scenario, and so its bank, for every run).
+/// Thread-safe. Throws what ReadModelOrBankFile throws; failed reads are not remembered.
+fdi::Bank CachedModelOrBankFile(const std::string& path);
+
 /// Reads the section into `out` (enabled = true). `sample_dt` (s) is the rate the monitor runs at
 /// (the control tick); the monitor is built once to check the configuration against the bank.
 /// `require_bank`: false for a stand-alone config file whose bank comes from the command line.

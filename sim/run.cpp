@@ -309,6 +309,9 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
       for (const auto& n : full.inputs) stand_in_in.push_back(control_index(n));
     }
   }
+  // the monitor's and the stand-in observers' inputs and outputs, gathered every tick
+  Eigen::VectorXd mu(static_cast<Eigen::Index>(fdi_in.size())), my(static_cast<Eigen::Index>(fdi_out.size()));
+  Eigen::VectorXd su(static_cast<Eigen::Index>(stand_in_in.size())), sy(static_cast<Eigen::Index>(stand_in_out.size()));
   FdiTrace fdi_trace;  // per tick alarms, statistics and labels, for the outcomes
   const bool fdi_statistic_columns = s.fdi.monitor.detector.type != fdi::DetectorType::kThreshold;
 
@@ -361,7 +364,6 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
     };
     sensors::Readings rd_nav = rd;
     if (stand_in) {
-      Eigen::VectorXd su(static_cast<Eigen::Index>(stand_in_in.size())), sy(static_cast<Eigen::Index>(stand_in_out.size()));
       for (size_t i = 0; i < stand_in_in.size(); ++i) su[static_cast<Eigen::Index>(i)] = control_value(u_prev, stand_in_in[i]);
       for (size_t j = 0; j < stand_in_out.size(); ++j) sy[static_cast<Eigen::Index>(j)] = rd.value[stand_in_out[j]];
       if (su.allFinite() && sy.allFinite()) {
@@ -418,7 +420,6 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
 
     // 3. the FDI bank steps on u_{k-1} (the input in force when the samples were taken) and y_k
     if (monitor) {
-      Eigen::VectorXd mu(static_cast<Eigen::Index>(fdi_in.size())), my(static_cast<Eigen::Index>(fdi_out.size()));
       for (size_t i = 0; i < fdi_in.size(); ++i) mu[static_cast<Eigen::Index>(i)] = control_value(u_prev, fdi_in[i]);
       for (size_t j = 0; j < fdi_out.size(); ++j) my[static_cast<Eigen::Index>(j)] = rd.value[fdi_out[j]];
       fdi::EnvelopeSample env;

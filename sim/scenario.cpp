@@ -169,7 +169,7 @@ sensors::FaultSpec ReadFault(YamlMap m, double duration) {
   f.target = m.RequiredString("channel");
   if (sensors::ResolveTarget(f.target).empty())
     m.Fail("channel", std::string("unknown channel or sensor (known: ") + sensors::KnownTargetsText() + ")");
-  const std::string type = m.Choice("type", "", {"stuck", "drift", "multiplicative", "noise", "spikes", "intermittent", "delay"});
+  const std::string type = m.Choice("type", "", sensors::FaultTypeNames());
   sensors::ParseFaultType(type, &f.type);
   f.has_value = m.Has("value");
   f.duration = std::numeric_limits<double>::infinity();
@@ -206,7 +206,7 @@ sensors::FaultSpec ReadFault(YamlMap m, double duration) {
       const std::string file = m.Resolve(m.String("reference_from", ""));
       fdi::Bank bank;
       try {
-        bank = fdi::ReadModelOrBankFile(file);
+        bank = CachedModelOrBankFile(file);
       } catch (const fdi::InputError& e) {
         m.Fail("reference_from", std::string("cannot read the model or bank file: ") + e.what());
       }

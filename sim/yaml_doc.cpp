@@ -358,7 +358,6 @@ std::vector<YamlMap> YamlMap::MapList(const std::string& key) {
   return list;
 }
 
-namespace {
 std::string FlowText(const YAML::Node& n) {
   YAML::Emitter em;
   em.SetMapFormat(YAML::Flow);
@@ -366,7 +365,6 @@ std::string FlowText(const YAML::Node& n) {
   em << n;
   return em.c_str();
 }
-}  // namespace
 
 std::string YamlMap::ValueText(const std::string& key) {
   MarkRead(key);

@@ -28,6 +28,9 @@ namespace helisim::sim {
 /// Shortest decimal text that reads back to the same double (std::to_chars).
 std::string FormatDouble(double v);
 
+/// A node as one line of flow-style YAML ("{a: 1, b: [2, 3]}"), as override values are written.
+std::string FlowText(const YAML::Node& n);
+
 /// Key-path overrides applied while reading ("vehicle.mass" -> "9.1", "faults[0].start" -> "12").
 /// Values are YAML text. Campaigns fill it; a plain run leaves it empty.
 struct Overrides {

@@ -11,6 +11,8 @@ target_include_directories(helisim_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(helisim_cli PUBLIC helisim_sim helisim_fdi_io helisim_plot CLI11::CLI11)
 target_compile_options(helisim_cli PRIVATE ${HELISIM_WARNINGS})
 target_compile_definitions(helisim_cli PUBLIC HELISIM_VERSION="${PROJECT_VERSION}")
+# where `helisim import` finds its shipped maps without --maps-dir or HELISIM_MAPS_DIR
+target_compile_definitions(helisim_cli PRIVATE HELISIM_DEFAULT_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
 
 add_executable(helisim main.cpp)
 target_link_libraries(helisim PRIVATE helisim_cli)

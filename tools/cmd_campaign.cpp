@@ -127,8 +127,7 @@ std::string ThresholdsYaml(const std::vector<fdi::ChannelThreshold>& t) {
   return s;
 }
 
-int DoReplay(const CampaignArgs& a) {
-  const sim::Campaign c = sim::LoadCampaign(a.file);
+int DoReplay(const CampaignArgs& a, const sim::Campaign& c) {
   const sim::RunPlan plan = sim::PlanRun(c, a.replay);
   std::vector<fdi::ChannelThreshold> thresholds;
   if (c.calibration.enabled) {
@@ -180,7 +179,7 @@ int DoCampaign(const CampaignArgs& a) {
     if (!lead) std::exit(2);  // rank 0 reports it
     throw;
   }
-  if (a.replay >= 0) return DoReplay(a);
+  if (a.replay >= 0) return DoReplay(a, c);
   std::unique_ptr<sim::CampaignComm> comm = mpi ? sim::StartMpiIfLaunched(nullptr, nullptr) : nullptr;
   const int rank = comm ? comm->rank() : 0;
   const int size = comm ? comm->size() : 1;

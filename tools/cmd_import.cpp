@@ -39,7 +39,7 @@ struct ImportArgs {
 std::string MapsDir(const ImportArgs& a) {
   if (!a.maps_dir.empty()) return a.maps_dir;
   if (const char* e = std::getenv("HELISIM_MAPS_DIR"); e && *e) return e;
-  return (fs::path(__FILE__).parent_path().parent_path() / "scenarios" / "maps").string();
+  return HELISIM_DEFAULT_MAPS_DIR;  // the source tree's scenarios/maps (tools/CMakeLists.txt)
 }
 
 std::string Fixed(double v, int prec) {
@@ -178,7 +178,7 @@ void RegisterImport(CLI::App& app, int& exit_code) {
   cmd->add_option("log", args->log, "ULog file, or a folder of per-topic CSV files")->required();
   cmd->add_option("--out", args->out, "CSV file to write");
   cmd->add_option("--map", args->map, "map YAML (default: pick one of the shipped maps that fits the log)");
-  cmd->add_option("--maps-dir", args->maps_dir, "folder of maps to pick from (default: $HELISIM_MAPS_DIR or scenarios/maps)");
+  cmd->add_option("--maps-dir", args->maps_dir, "folder of maps to pick from (default: $HELISIM_MAPS_DIR, else scenarios/maps of the source tree)");
   CLI::Option* r = cmd->add_option("--rate", args->rate, "grid rate (Hz); default: mean rate of the map's IMU topic, rounded down");
   CLI::Option* f = cmd->add_option("--from", args->from, "first grid time (s from the log start, t_log)");
   CLI::Option* t = cmd->add_option("--to", args->to, "last grid time (s from the log start, t_log)");

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -570,10 +571,10 @@ const LogMap& SelectMap(const std::vector<LogMap>& maps, const ULogContents& log
                    (why.empty() ? std::string(" none") : why));
 }
 
-std::vector<Segment> DetectAirborne(const ULogContents& log, const AirborneSpec& spec, std::string* method) {
-  std::uint64_t end_us = 0;
-  const Steps st = AirborneSteps(log, spec, method, &end_us);
-  const double t0 = static_cast<double>(log.summary.header.start_time_us);
+namespace {
+// The segments of airborne steps, in s from the log start t0_us; one still open ends at end_us.
+std::vector<Segment> SegmentsOf(const Steps& st, std::uint64_t end_us, std::uint64_t t0_us) {
+  const double t0 = static_cast<double>(t0_us);
   std::vector<Segment> out;
   std::optional<std::uint64_t> on;
   for (const auto& [t, v] : st.ev) {
@@ -585,6 +586,13 @@ std::vector<Segment> DetectAirborne(const ULogContents& log, const AirborneSpec&
   }
   if (on) out.push_back({(static_cast<double>(*on) - t0) * 1e-6, (static_cast<double>(end_us) - t0) * 1e-6});
   return out;
+}
+}  // namespace
+
+std::vector<Segment> DetectAirborne(const ULogContents& log, const AirborneSpec& spec, std::string* method) {
+  std::uint64_t end_us = 0;
+  const Steps st = AirborneSteps(log, spec, method, &end_us);
+  return SegmentsOf(st, end_us, log.summary.header.start_time_us);
 }
 
 double NiceRate(double r) {
@@ -656,6 +664,13 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
     bool have_ref = false;
     double lat0 = 0, lon0 = 0, h0 = 0, rm = 0, rn = 0;
     const std::size_t vcol = g.valid_field.empty() ? 0 : col(g.valid_field);
+    // field indices looked up once, not per sample
+    std::vector<std::size_t> channel_col;
+    for (const auto& c : g.channels) channel_col.push_back(col(c.field));
+    std::vector<std::array<std::size_t, 3>> vector_col;
+    for (const auto& v : g.vectors) vector_col.push_back({col(v.fields[0]), col(v.fields[1]), col(v.fields[2])});
+    std::array<std::size_t, 3> geo_col{};
+    if (g.geodetic) geo_col = {col(g.geodetic->lat), col(g.geodetic->lon), col(g.geodetic->alt)};
     std::size_t ignored = 0;
     for (std::size_t i : order) {
       if (!g.valid_field.empty() && !(ts->at(i, vcol) >= g.valid_min)) {
@@ -663,14 +678,16 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
         continue;
       }
       gg.t.push_back(ts->timestamp_us[i]);
-      for (const auto& c : g.channels) {
-        double x = c.scale * ts->at(i, col(c.field)) + c.offset;
+      for (std::size_t ci = 0; ci < g.channels.size(); ++ci) {
+        const auto& c = g.channels[ci];
+        double x = c.scale * ts->at(i, channel_col[ci]) + c.offset;
         if (c.transform == "pressure_to_altitude") x = 44330.77 * (1.0 - std::pow(x / 101325.0, 0.190263));
         gg.v.push_back(x);
       }
-      for (const auto& v : g.vectors) {
-        const double a = v.scale * ts->at(i, col(v.fields[0])), b = v.scale * ts->at(i, col(v.fields[1])),
-                     cc = v.scale * ts->at(i, col(v.fields[2]));
+      for (std::size_t vi = 0; vi < g.vectors.size(); ++vi) {
+        const auto& v = g.vectors[vi];
+        const auto& vc = vector_col[vi];
+        const double a = v.scale * ts->at(i, vc[0]), b = v.scale * ts->at(i, vc[1]), cc = v.scale * ts->at(i, vc[2]);
         switch (v.frame) {
           case VectorFrame::kSame: gg.v.insert(gg.v.end(), {a, b, cc}); break;
           case VectorFrame::kFluToFrd: gg.v.insert(gg.v.end(), {a, -b, -cc}); break;
@@ -679,9 +696,9 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
       }
       if (g.geodetic) {
         const double deg = M_PI / 180.0;
-        const double lat = g.geodetic->deg_scale * ts->at(i, col(g.geodetic->lat)) * deg;
-        const double lon = g.geodetic->deg_scale * ts->at(i, col(g.geodetic->lon)) * deg;
-        const double h = g.geodetic->alt_scale * ts->at(i, col(g.geodetic->alt));
+        const double lat = g.geodetic->deg_scale * ts->at(i, geo_col[0]) * deg;
+        const double lon = g.geodetic->deg_scale * ts->at(i, geo_col[1]) * deg;
+        const double h = g.geodetic->alt_scale * ts->at(i, geo_col[2]);
         if (!have_ref && std::isfinite(lat) && std::isfinite(lon) && std::isfinite(h)) {
           have_ref = true;
           lat0 = lat, lon0 = lon, h0 = h;
@@ -791,7 +808,7 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
   }
   std::uint64_t end_us = 0;
   const Steps air = AirborneSteps(log, map.airborne, &out.airborne_method, &end_us);
-  out.airborne = DetectAirborne(log, map.airborne);
+  out.airborne = SegmentsOf(air, end_us, log.summary.header.start_time_us);
   out.names.push_back("airborne");
   cols.emplace_back(n);
   std::size_t e = 0;

@@ -1,4 +1,5 @@
 #include "fdi/io/model_io.h"
+#include "fdi/io/strict_yaml.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -94,85 +95,16 @@ void EmitModel(YAML::Emitter& out, const StateSpaceModel& m) {
   out << YAML::EndMap;
 }
 
-void WriteText(const std::string& text, const std::string& path) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw ModelFileError(path + ": cannot open for writing");
-  f << text;
-  if (!f) throw ModelFileError(path + ": write failed");
-}
+void WriteText(const std::string& text, const std::string& path) { WriteWholeFile<ModelFileError>(text, path); }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw ModelFileError(path + ": cannot open the model file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string ReadText(const std::string& path) { return ReadWholeFile<ModelFileError>(path, "model file"); }
 
 // ---------- reading ----------
 
-class Reader {
+// The shared strict reader plus the model file's vectors, matrices and models.
+class Reader : public StrictYamlReader<ModelFileError> {
  public:
-  explicit Reader(std::string origin) : origin_(std::move(origin)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& path, const std::string& msg) const {
-    std::ostringstream os;
-    os << origin_;
-    if (node.IsDefined() && node.Mark().line >= 0) os << ":" << node.Mark().line + 1 << ":" << node.Mark().column + 1;
-    os << ": " << (path.empty() ? "" : "'" + path + "': ") << msg;
-    throw ModelFileError(os.str());
-  }
-
-  void CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& keys,
-                 const std::vector<std::string>& optional = {}) const {
-    if (!map.IsMap()) Fail(map, path, "expected a mapping");
-    std::set<std::string> allowed(keys.begin(), keys.end());
-    allowed.insert(optional.begin(), optional.end());
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      if (!allowed.count(k)) Fail(kv.first, Join(path, k), "unknown key");
-    }
-    for (const auto& k : keys)
-      if (!map[k]) Fail(map, Join(path, k), "missing required key");
-  }
-
-  static std::string Join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
-
-  double Double(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) Fail(n, path, "expected a number");
-    const std::string s = n.Scalar();
-    if (s == ".nan" || s == ".NaN" || s == ".NAN") return std::nan("");
-    if (s == ".inf" || s == ".Inf" || s == "+.inf") return HUGE_VAL;
-    if (s == "-.inf" || s == "-.Inf") return -HUGE_VAL;
-    double v = 0.0;
-    const char* b = s.data();
-    const char* e = s.data() + s.size();
-    if (!s.empty() && *b == '+') ++b;
-    const auto res = std::from_chars(b, e, v);
-    if (res.ec != std::errc() || res.ptr != e) Fail(n, path, "'" + s + "' is not a number");
-    return v;
-  }
-
-  int Int(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) Fail(n, path, "expected an integer");
-    const std::string s = n.Scalar();
-    int v = 0;
-    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (res.ec != std::errc() || res.ptr != s.data() + s.size()) Fail(n, path, "'" + s + "' is not an integer");
-    return v;
-  }
-
-  std::string String(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) Fail(n, path, "expected a string");
-    return n.Scalar();
-  }
-
-  std::vector<std::string> Names(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsSequence()) Fail(n, path, "expected a list of names");
-    std::vector<std::string> out;
-    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(String(n[i], path + "[" + std::to_string(i) + "]"));
-    return out;
-  }
+  using StrictYamlReader::StrictYamlReader;
 
   Eigen::VectorXd Vector(const YAML::Node& n, const std::string& path, Eigen::Index expected) const {
     if (!n.IsSequence()) Fail(n, path, "expected a list of numbers");
@@ -289,18 +221,10 @@ class Reader {
     }
     return m;
   }
-
- private:
-  std::string origin_;
 };
 
 YAML::Node Parse(const std::string& text, const std::string& origin) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ModelFileError(origin + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                         ": YAML syntax error: " + e.msg);
-  }
+  return ParseStrictYaml<ModelFileError>(text, origin);
 }
 
 }  // namespace

@@ -10,77 +10,12 @@
 #include <system_error>
 
 #include "fdi/io/model_io.h"
+#include "fdi/io/strict_yaml.h"
 
 namespace helisim::fdi {
 namespace {
 
-class Reader {
- public:
-  explicit Reader(std::string origin) : origin_(std::move(origin)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& path, const std::string& msg) const {
-    std::ostringstream os;
-    os << origin_;
-    if (node.IsDefined() && node.Mark().line >= 0) os << ":" << node.Mark().line + 1 << ":" << node.Mark().column + 1;
-    os << ": " << (path.empty() ? "" : "'" + path + "': ") << msg;
-    throw ThresholdFileError(os.str());
-  }
-
-  void CheckKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& keys,
-                 const std::vector<std::string>& optional = {}) const {
-    if (!map.IsMap()) Fail(map, path, "expected a mapping");
-    std::set<std::string> allowed(keys.begin(), keys.end());
-    allowed.insert(optional.begin(), optional.end());
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      if (!allowed.count(k)) Fail(kv.first, Join(path, k), "unknown key");
-    }
-    for (const auto& k : keys)
-      if (!map[k]) Fail(map, Join(path, k), "missing required key");
-  }
-
-  static std::string Join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
-
-  double Double(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) Fail(n, path, "expected a number");
-    const std::string s = n.Scalar();
-    if (s == ".nan" || s == ".NaN" || s == ".NAN") return std::nan("");
-    if (s == ".inf" || s == ".Inf" || s == "+.inf") return HUGE_VAL;
-    if (s == "-.inf" || s == "-.Inf") return -HUGE_VAL;
-    double v = 0.0;
-    const char* b = s.data();
-    const char* e = s.data() + s.size();
-    if (!s.empty() && *b == '+') ++b;
-    const auto res = std::from_chars(b, e, v);
-    if (res.ec != std::errc() || res.ptr != e) Fail(n, path, "'" + s + "' is not a number");
-    return v;
-  }
-
-  long Long(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) Fail(n, path, "expected an integer");
-    const std::string s = n.Scalar();
-    long v = 0;
-    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (res.ec != std::errc() || res.ptr != s.data() + s.size()) Fail(n, path, "'" + s + "' is not an integer");
-    return v;
-  }
-
-  std::string String(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) Fail(n, path, "expected a string");
-    return n.Scalar();
-  }
-
-  // value must satisfy ok(v), else "must be <what>"
-  template <class F>
-  double Checked(const YAML::Node& n, const std::string& path, F ok, const char* what) const {
-    const double v = Double(n, path);
-    if (!ok(v)) Fail(n, path, std::string("must be ") + what);
-    return v;
-  }
-
- private:
-  std::string origin_;
-};
+using Reader = StrictYamlReader<ThresholdFileError>;
 
 bool Finite(double v) { return std::isfinite(v); }
 
@@ -121,21 +56,11 @@ std::string ThresholdsToYaml(const CalibrationReport& report, const MonitorConfi
 }
 
 void WriteThresholdFile(const std::string& path, const CalibrationReport& report, const MonitorConfig& config) {
-  const std::string text = ThresholdsToYaml(report, config);
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw ThresholdFileError(path + ": cannot open for writing");
-  f << text;
-  if (!f) throw ThresholdFileError(path + ": write failed");
+  WriteWholeFile<ThresholdFileError>(ThresholdsToYaml(report, config), path);
 }
 
 ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ThresholdFileError(origin + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                             ": YAML syntax error: " + e.msg);
-  }
+  YAML::Node root = ParseStrictYaml<ThresholdFileError>(text, origin);
   Reader r(origin);
   r.CheckKeys(root, "",
               {"format_version", "structure", "detector", "false_alarms_per_hour", "margin", "hours", "runs",
@@ -213,11 +138,7 @@ ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& ori
 }
 
 ThresholdFile ReadThresholdFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ThresholdFileError(path + ": cannot open the thresholds file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ThresholdsFromYaml(ss.str(), path);
+  return ThresholdsFromYaml(ReadWholeFile<ThresholdFileError>(path, "thresholds file"), path);
 }
 
 }  // namespace helisim::fdi

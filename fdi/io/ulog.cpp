@@ -357,7 +357,6 @@ class Parser {
   }
 
   Outcome Handle(std::uint8_t type, const std::uint8_t* p, std::size_t n, std::string& err) {
-    const std::string at = " at offset " + std::to_string(pos_);
     switch (type) {
       case 'B': {
         if (n < 40) return Fail(err, "flag bits message of " + std::to_string(n) + " bytes (needs 40)");
@@ -372,7 +371,7 @@ class Parser {
           const std::uint8_t unknown = static_cast<std::uint8_t>(h.incompat_flags[i] & (i == 0 ? 0xFE : 0xFF));
           if (unknown)
             throw UnsupportedLogError(sum_.origin + ": unknown incompatible flag bits " + Hex(unknown) + " in incompat[" +
-                                      std::to_string(i) + "] of the flag bits message" + at +
+                                      std::to_string(i) + "] of the flag bits message at offset " + std::to_string(pos_) +
                                       "; this reader cannot read the log");
         }
         if (h.incompat_flags[0] & 1)

@@ -1,5 +1,6 @@
 // helisim fdi / calibrate / baseline as a user runs them: outputs, exit codes, bad inputs.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -19,7 +20,8 @@ const std::string kSrc = HELISIM_SOURCE_DIR;
 class FdiCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "helisim_fdi_cli";
+    // one directory per process: ctest runs each test of this suite in a process of its own, in parallel
+    dir_ = fs::temp_directory_path() / ("helisim_fdi_cli_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // one fault-free 40 s flight with the OKID bank's columns, navigation on the truth
@@ -34,6 +36,7 @@ class FdiCli : public ::testing::Test {
     std::ofstream(dir_ / "faults.yaml") << "faults:\n  - {channel: gyro_z, type: drift, start: 21, offset: 0.05}\n"
                                         << "  - {channel: mag_x, type: stuck, start: 25, value: 0, duration: 5}\n";
   }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path dir_;
   static std::string Bank() { return kSrc + "/scenarios/banks/okid.yaml"; }
   static std::string Thr() { return kSrc + "/scenarios/banks/okid.thresholds.yaml"; }
