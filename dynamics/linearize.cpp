@@ -1,4 +1,5 @@
 #include "dynamics/linearize.h"
+#include "dynamics/rotation.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -6,12 +7,6 @@
 namespace helisim::dynamics {
 
 namespace {
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return s;
-}
 
 // exp(phi/2) as a unit quaternion
 Eigen::Quaterniond QuatExp(const Eigen::Vector3d& phi) {

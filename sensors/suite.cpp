@@ -1,5 +1,7 @@
 #include "sensors/suite.h"
 
+#include "dynamics/rotation.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -352,9 +354,7 @@ std::string ValidateSensorParams(const SensorParams& p, double control_dt) {
 }
 
 Eigen::Matrix3d MountRotation(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
+  return dynamics::QuatFromEulerZyx(roll, pitch, yaw).toRotationMatrix();
 }
 
 Eigen::Vector3d EarthField_W(const MagParams& p) {

@@ -1,5 +1,7 @@
 #include "sim/navigation.h"
 
+#include "dynamics/rotation.h"
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -16,11 +18,7 @@ constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 using Mat3 = Eigen::Matrix3d;
 using Vec3 = Eigen::Vector3d;
 
-Mat3 Skew(const Vec3& v) {
-  Mat3 S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
+using dynamics::Skew;
 
 // Exp of a rotation vector (body increment) as a unit quaternion.
 Eigen::Quaterniond ExpQ(const Vec3& phi) {
@@ -30,19 +28,9 @@ Eigen::Quaterniond ExpQ(const Vec3& phi) {
   return Eigen::Quaterniond(std::cos(0.5 * a), s * phi.x(), s * phi.y(), s * phi.z());
 }
 
-// ZYX Euler angles (roll, pitch, yaw) of q_WB.
-Vec3 Euler(const Eigen::Quaterniond& q) {
-  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
-  const double roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
-  const double sp = std::max(-1.0, std::min(1.0, 2.0 * (w * y - z * x)));
-  const double yaw = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
-  return {roll, std::asin(sp), yaw};
-}
+Vec3 Euler(const Eigen::Quaterniond& q) { return dynamics::EulerZyx(q); }
 
-Eigen::Quaterniond FromEuler(double roll, double pitch, double yaw) {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
-                            Eigen::AngleAxisd(roll, Vec3::UnitX()));
-}
+Eigen::Quaterniond FromEuler(double roll, double pitch, double yaw) { return dynamics::QuatFromEulerZyx(roll, pitch, yaw); }
 
 double WrapPi(double a) {
   a = std::fmod(a + kPi, 2.0 * kPi);

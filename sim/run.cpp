@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "dynamics/linearize.h"
+#include "dynamics/rotation.h"
 #include "dynamics/vehicle.h"
 #include "sim/errors.h"
 #include "sim/fdi_outcome.h"
@@ -78,12 +79,8 @@ struct Euler {
 };
 
 Euler EulerOf(const Eigen::Quaterniond& q) {
-  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
-  Euler e;
-  e.roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
-  e.pitch = std::asin(std::clamp(2.0 * (w * y - z * x), -1.0, 1.0));
-  e.yaw = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
-  return e;
+  const Eigen::Vector3d e = dynamics::EulerZyx(q);
+  return {e[0], e[1], e[2]};
 }
 
 const Setpoint& ActiveSetpoint(const std::vector<Setpoint>& sps, double t) {
