@@ -258,7 +258,7 @@ CalibrationReport ThresholdCalibrator::Calibrate(const CalibrationOptions& optio
 std::vector<ChannelThreshold> ThresholdCalibrator::Thresholds(const CalibrationReport& report) {
   std::vector<ChannelThreshold> out;
   for (const auto& c : report.channels)
-    out.push_back({c.channel, c.threshold, c.mean, c.stddev > 0.0 ? c.stddev : 1.0});
+    out.push_back({c.channel, c.threshold, c.mean, c.stddev > 0.0 ? c.stddev : 1.0, std::nullopt});
   return out;
 }
 

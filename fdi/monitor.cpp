@@ -166,6 +166,9 @@ struct Residual {
   Eigen::VectorXd inv_scale;   // chi2: per term 1 / output_scale
   int smoothing = 1;
   bool collapse = false;
+  bool increments = false;     // collapse of the sensor's increments (CollapseSignal::kIncrement)
+  int seen_updates = 0;        // increments: updates so far, up to 2
+  std::vector<double> last_y, last2_y;  // increments: per term, the previous two updates' readings
   std::vector<double> ring;
   int ring_head = 0, ring_count = 0;
   ResidualDetector det;
@@ -241,6 +244,16 @@ DetectorType ParseDetectorType(const std::string& name) {
   if (name == "cusum") return DetectorType::kCusum;
   if (name == "glr") return DetectorType::kGlr;
   throw MonitorConfigError("unknown detector '" + name + "' (threshold, cusum, glr)");
+}
+
+std::string CollapseSignalName(CollapseSignal s) {
+  return s == CollapseSignal::kIncrement ? "increment" : "error";
+}
+
+CollapseSignal ParseCollapseSignal(const std::string& name) {
+  if (name == "increment") return CollapseSignal::kIncrement;
+  if (name == "error") return CollapseSignal::kPredictionError;
+  throw MonitorConfigError("unknown collapse signal '" + name + "' (increment, error)");
 }
 
 double DefaultWeight(const StateSpaceModel& model, int output) {
@@ -452,6 +465,11 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
     r.collapse = spec.collapse;
     if (r.collapse && st == BankStructure::kGlobal)
       throw MonitorConfigError("monitor: the global structure has no collapse residual");
+    r.increments = r.collapse && spec.collapse_of == CollapseSignal::kIncrement;
+    if (r.increments) {
+      r.last_y.assign(r.terms.size(), 0.0);
+      r.last2_y.assign(r.terms.size(), 0.0);
+    }
     r.ring.assign(r.smoothing, 0.0);
     r.det = ResidualDetector(dp, 0.0, 1.0);
     channels.push_back(r.channel);
@@ -465,6 +483,16 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
       if (i < 0) throw MonitorConfigError("monitor: threshold for unknown residual channel '" + th.channel + "'");
       if (seen[i]) throw MonitorConfigError("monitor: two thresholds for channel '" + th.channel + "'");
       seen[i] = 1;
+      if (th.collapse_of && (!residuals[i].collapse ||
+                             (*th.collapse_of == CollapseSignal::kIncrement) != residuals[i].increments))
+        throw MonitorConfigError("monitor: the threshold of '" + th.channel + "' was calibrated on the collapse of " +
+                                 (*th.collapse_of == CollapseSignal::kIncrement ? "the sensor's increments"
+                                                                                : "the prediction error") +
+                                 ", but the residual is " +
+                                 (!residuals[i].collapse ? std::string("not a collapse residual")
+                                  : residuals[i].increments ? "the collapse of the sensor's increments"
+                                                            : "the collapse of the prediction error") +
+                                 ": calibrate again with this configuration");
       if (!(th.threshold > 0.0))
         throw MonitorConfigError("monitor: threshold of '" + th.channel + "' must be > 0");
       if (!std::isfinite(th.mean) || !(th.stddev > 0.0) || !std::isfinite(th.stddev))
@@ -525,6 +553,18 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
       Eigen::Index best = 0;
       (r.e.array().square() / r.S_diag.array()).maxCoeff(&best);
       if (r.level == AlarmLevel::kNone) isolated[i] = r.terms[best].output;  // frozen while declared
+    } else if (r.increments) {
+      for (std::size_t t = 0; t < r.terms.size(); ++t) {
+        const double c = y(r.terms[t].output);
+        const double d2 = c - 2.0 * r.last_y[t] + r.last2_y[t];
+        R += r.terms[t].weight * d2 * d2 / 6.0;
+        r.last2_y[t] = r.last_y[t];
+        r.last_y[t] = c;
+      }
+      if (r.seen_updates < 2) {  // no second difference before the third update: nothing to average
+        ++r.seen_updates;
+        continue;
+      }
     } else {
       for (const Term& t : r.terms) {
         const double e = observers[t.observer].err_raw(t.model_output);

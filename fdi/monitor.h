@@ -59,6 +59,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -90,18 +91,36 @@ struct DetectorParams {
   int glr_window = 50;       ///< M >= 1: GLR window (samples)
 };
 
+/// What a collapse residual averages before it inverts it.
+enum class CollapseSignal : uint8_t {
+  /// sum_i m_i (c_i,k - 2 c_i,k-1 + c_i,k-2)^2 / 6: the second differences of the sensor's own
+  /// readings at the residual's updates, weighted like eq. 4.1 (the / 6 makes a white error's
+  /// second differences weigh like the error). They cancel what the sensor follows at a constant
+  /// rate (a drifting GPS position), leaving its noise floor, which a live sensor never falls
+  /// below: a stuck one gives exactly 0, a factor f scales the energy by f^2. It needs no model, so
+  /// it works where the observer is a weak predictor (a turbulence-dominated accelerometer, a
+  /// hovering GPS).
+  kIncrement,
+  /// R_k itself (eq. 4.1): the observer's prediction error collapses when it follows a frozen sensor.
+  kPredictionError,
+};
+/// "increment" | "error", and back (MonitorConfigError for an unknown name).
+std::string CollapseSignalName(CollapseSignal s);
+CollapseSignal ParseCollapseSignal(const std::string& name);
+
 /// One residual (eq. 4.1). Its name is the channel it isolates (alarm_<channel> in a log).
 struct ResidualSpec {
   std::string channel;
   std::vector<std::string> outputs;  ///< the outputs c_i it weighs; empty: {channel}
   std::vector<double> weights;       ///< m_i, one per output; empty: DefaultWeight of each
   int smoothing = 1;                 ///< moving-average window (samples of this residual), >= 1
-  /// The frozen-sensor signature: R_k is replaced by 1 / (moving average of R over `smoothing`
-  /// samples), so that a detection means the prediction error collapsed. A sensor stuck at its last
-  /// value, or scaled down, is predicted too well by its own observer (which follows its sensor):
-  /// its error energy drops instead of rising. Name such a residual "<channel>.flat"; it isolates
-  /// its single output.
+  /// The frozen-sensor signature: R_k is replaced by 1 / (moving average over `smoothing` samples
+  /// of the energy `collapse_of` names), so that a detection means that energy collapsed. A sensor
+  /// stuck at its last value, or scaled down, loses its own noise; and it is predicted too well by
+  /// its own observer (which follows its sensor). Name such a residual "<channel>.flat"; it isolates
+  /// its outputs.
   bool collapse = false;
+  CollapseSignal collapse_of = CollapseSignal::kIncrement;
 };
 
 /// Threshold of one residual's detector, and the standardization CUSUM and GLR use.
@@ -110,6 +129,9 @@ struct ChannelThreshold {
   double threshold = 0.0;  ///< on the persistent statistic s~ (> 0)
   double mean = 0.0;       ///< mean of R on fault-free data (CUSUM, GLR)
   double stddev = 1.0;     ///< standard deviation of R on fault-free data (> 0; CUSUM, GLR)
+  /// A collapse residual's threshold holds only for the signal it was calibrated on; the monitor
+  /// refuses a mismatch. nullopt: not stated (no check).
+  std::optional<CollapseSignal> collapse_of;
 };
 
 /// The identification envelope (seed paper section 4.2). Limits on the navigation estimate.

@@ -102,7 +102,11 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
   // "<channel>.flat" (fdi::ResidualSpec::collapse) averaged over that window
   const double smoothing_s = m.Number("smoothing", 0.0, 0.0, 1e4, "s");
   const double collapse_s = m.Number("collapse_window", 0.0, 0.0, 1e4, "s");
-  for (const char* key : {"smoothing", "collapse_window"})
+  // collapse_of: what the .flat residuals average (fdi::CollapseSignal)
+  const fdi::CollapseSignal collapse_of =
+      fdi::ParseCollapseSignal(m.Choice("collapse_of", "increment", {"increment", "error"}));
+  if (m.Has("collapse_of") && !(collapse_s > 0.0)) m.Fail("collapse_of", "needs collapse_window > 0");
+  for (const char* key : {"smoothing", "collapse_window", "collapse_of"})
     if (m.Has(key) && m.Has("residuals"))
       m.Fail(key, "applies to the default residuals; with residuals: give each its own smoothing (samples) and collapse");
   if ((smoothing_s > 0.0 || collapse_s > 0.0) && c.structure == fdi::BankStructure::kDedicated) {
@@ -123,6 +127,7 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
           // at least kMinCollapseSamples samples: a slow sensor (GPS at 10 Hz) needs a longer window
           spec.smoothing = std::max(kMinCollapseSamples, samples(collapse_s, model.dt));
           spec.collapse = true;
+          spec.collapse_of = collapse_of;
           c.residuals.push_back(spec);
         }
   } else if (smoothing_s > 0.0 || collapse_s > 0.0) {
@@ -135,6 +140,8 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
     if (r.Has("weights")) spec.weights = r.NumberList("weights", {}, 1, 0.0, 1e300);
     if (r.Has("outputs")) spec.outputs = r.StringList("outputs");
     spec.collapse = r.Bool("collapse", false);
+    spec.collapse_of = fdi::ParseCollapseSignal(r.Choice("collapse_of", "increment", {"increment", "error"}));
+    if (r.Has("collapse_of") && !spec.collapse) r.Fail("collapse_of", "needs collapse: true");
     if (!spec.weights.empty() && spec.weights.size() != (spec.outputs.empty() ? 1 : spec.outputs.size()))
       r.Fail("weights", "needs one weight per output (" + std::to_string(spec.outputs.empty() ? 1 : spec.outputs.size()) + ")");
     r.Finish();

@@ -84,9 +84,11 @@ struct SafetyLimits {
 ///   smoothing: 0.5                 # s, moving average of the default residuals (0: none)
 ///   collapse_window: 1.0           # s (at least 30 samples): adds <channel>.flat, the frozen-sensor
 ///                                  # residual (0: none)
+///   collapse_of: increment         # what .flat inverts: the sensor's increments (default) or the
+///                                  # observer's prediction error (error); fdi::CollapseSignal
 ///   residuals:                     # optional; default one per bank output with weight 1/var
 ///     - {channel: gyro_z, outputs: [gyro_z], weights: [1.0], smoothing: 1}
-///     - {channel: gyro_z.flat, outputs: [gyro_z], smoothing: 100, collapse: true}
+///     - {channel: gyro_z.flat, outputs: [gyro_z], smoothing: 100, collapse: true, collapse_of: increment}
 ///   envelope: {enabled: true, max_horizontal_speed: 10, max_vertical_speed: 2, max_pitch_deg: 20,
 ///              max_roll_deg: 10, source: navigation}
 ///   warmup: 1.0                    # s

@@ -163,7 +163,7 @@ int DoCalibrate(const CalibrateArgs& a) {
     // then calibrate the statistic itself
     config.thresholds.clear();
     for (const auto& ch : report.channels)
-      config.thresholds.push_back({ch.channel, std::numeric_limits<double>::max(), ch.mean, ch.stddev > 0 ? ch.stddev : 1.0});
+      config.thresholds.push_back({ch.channel, std::numeric_limits<double>::max(), ch.mean, ch.stddev > 0 ? ch.stddev : 1.0, std::nullopt});
     fdi::ThresholdCalibrator second(channels, dt);
     pass(&second);
     report = second.Calibrate(co);

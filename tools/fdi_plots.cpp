@@ -93,7 +93,7 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
     const std::string flat = ch + fdi::kCollapseSuffix;
     if (log.Has("res_" + flat)) {
       plot::Panel c;
-      c.title = "(c) frozen-sensor residual of " + ch + ": 1 / (R averaged over the collapse window)";
+      c.title = "(c) frozen-sensor residual " + flat + ": 1 / (energy averaged over the collapse window)";
       c.xlabel = "t (s)";
       c.ylabel = "1 / mean R (-)";
       c.log_y = true;

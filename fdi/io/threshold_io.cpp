@@ -38,6 +38,11 @@ std::string ThresholdsToYaml(const CalibrationReport& report, const MonitorConfi
   out << YAML::Key << "hours" << YAML::Value << FormatDouble(report.hours);
   out << YAML::Key << "runs" << YAML::Value << report.runs;
   out << YAML::Key << "channels" << YAML::Value << YAML::Block << YAML::BeginSeq;
+  auto collapse_of = [&](const std::string& channel) -> const ResidualSpec* {
+    for (const auto& spec : config.residuals)
+      if (spec.channel == channel && spec.collapse) return &spec;
+    return nullptr;
+  };
   for (const auto& c : report.channels) {
     out << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "channel" << YAML::Value << YAML::DoubleQuoted << c.channel;
@@ -49,6 +54,8 @@ std::string ThresholdsToYaml(const CalibrationReport& report, const MonitorConfi
     out << YAML::Key << "max_statistic" << YAML::Value << FormatDouble(c.max_statistic);
     out << YAML::Key << "crossings_at_threshold" << YAML::Value << c.crossings_at_threshold;
     out << YAML::Key << "expected_per_hour" << YAML::Value << FormatDouble(c.expected_per_hour);
+    if (const ResidualSpec* spec = collapse_of(c.channel))
+      out << YAML::Key << "collapse_of" << YAML::Value << CollapseSignalName(spec->collapse_of);
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
@@ -108,12 +115,14 @@ ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& ori
   const YAML::Node chans = root["channels"];
   if (!chans.IsSequence() || chans.size() == 0) r.Fail(chans, "channels", "expected a non-empty list of channels");
   std::set<std::string> seen;
+  std::vector<std::optional<CollapseSignal>> signals;
   for (std::size_t i = 0; i < chans.size(); ++i) {
     const std::string p = "channels[" + std::to_string(i) + "]";
     const YAML::Node c = chans[i];
     r.CheckKeys(c, p,
                 {"channel", "threshold", "level", "method", "mean", "stddev", "max_statistic",
-                 "crossings_at_threshold", "expected_per_hour"});
+                 "crossings_at_threshold", "expected_per_hour"},
+                {"collapse_of"});
     ChannelCalibration cc;
     cc.channel = r.String(c["channel"], p + ".channel");
     if (cc.channel.empty()) r.Fail(c["channel"], p + ".channel", "must not be empty");
@@ -131,9 +140,23 @@ ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& ori
     if (cc.crossings_at_threshold < 0) r.Fail(c["crossings_at_threshold"], p + ".crossings_at_threshold", "must be >= 0");
     cc.expected_per_hour = r.Checked(c["expected_per_hour"], p + ".expected_per_hour",
                                      [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
+    // collapse residuals: the signal they were calibrated on; files without the key predate the
+    // increment signal and were calibrated on the prediction error
+    std::optional<CollapseSignal> signal;
+    if (c["collapse_of"]) {
+      try {
+        signal = ParseCollapseSignal(r.String(c["collapse_of"], p + ".collapse_of"));
+      } catch (const MonitorConfigError& e) {
+        r.Fail(c["collapse_of"], p + ".collapse_of", e.what());
+      }
+    } else if (IsCollapseResidual(cc.channel)) {
+      signal = CollapseSignal::kPredictionError;
+    }
+    signals.push_back(signal);
     rep.channels.push_back(cc);
   }
   f.thresholds = ThresholdCalibrator::Thresholds(rep);
+  for (std::size_t i = 0; i < f.thresholds.size(); ++i) f.thresholds[i].collapse_of = signals[i];
   return f;
 }
 

@@ -488,6 +488,78 @@ TEST(FdiMonitor, CalibratedThresholdsHoldTheirFalseAlarmRateOnOtherSeeds) {
   EXPECT_NEAR(static_cast<double>(alarms) / 2.0, 100.0 * hours, 30.0) << alarms;
 }
 
+// The frozen-sensor residual on the sensor's increments: exactly 1 / (moving average of
+// m (c_k - 2 c_k-1 + c_k-2)^2 / 6) over the window, infinite once the window holds only a stuck sensor, and
+// about 4x its fault-free level under a factor 0.5. The open-loop model (K = 0) cannot follow its
+// sensor, so the prediction-error variant of the same residual does not collapse on the stuck one.
+TEST(FdiMonitor, IncrementCollapseResidualSeesAStuckOrScaledSensor) {
+  const TwoChannel sys;
+  const long N = 1200, k_stuck = 400, k_scaled = 800, W = 50;
+  Eigen::MatrixXd u, y;
+  sys.Simulate(N, 21, [](int, long) { return 0.0; }, u, y);
+  for (long k = k_stuck; k < k_scaled; ++k) y(0, k) = y(0, k_stuck - 1);  // y0 stuck at its last value
+  for (long k = k_scaled; k < N; ++k) y(1, k) *= 0.5;                      // y1 at half its reading
+  MonitorConfig cfg;
+  ResidualSpec inc{"y0.flat", {"y0"}, {}, static_cast<int>(W)};
+  inc.collapse = true;
+  ResidualSpec err = inc;
+  err.channel = "y0.err";
+  err.collapse_of = CollapseSignal::kPredictionError;
+  ResidualSpec inc1 = inc;
+  inc1.channel = "y1.flat";
+  inc1.outputs = {"y1"};
+  cfg.residuals = {inc, err, inc1};
+  FdiMonitor mon(sys.bank(), cfg, kDt);
+  const Trace t = RunMonitor(mon, u, y);
+  const double m = 1.0 / (sys.sv * sys.sv);  // DefaultWeight
+  EXPECT_TRUE(std::isnan(t.residual(0, 0)) && std::isnan(t.residual(0, 1))) << "no second difference yet";
+  for (long k : {2L, 10L, 50L, 51L, 52L, 300L, k_stuck + 10}) {
+    double sum = 0.0;
+    const long from = std::max(2L, k - W + 1);
+    for (long j = from; j <= k; ++j) sum += m * std::pow(y(0, j) - 2.0 * y(0, j - 1) + y(0, j - 2), 2) / 6.0;
+    EXPECT_NEAR(t.residual(0, k), (k - from + 1) / sum, 1e-9 * t.residual(0, k)) << k;
+  }
+  EXPECT_GT(t.residual(0, k_stuck + W), 1e290) << "a window of zero second differences";
+  EXPECT_LT(t.residual(0, k_stuck + W - 1), 1e290) << "the first one after the onset is not zero";
+  // fault-free: about 1 / (m sv^2 (1 + var of the true increments / 2 sv^2)) <= 1
+  double fault_free_max = 0.0, err_during_stuck_max = 0.0, err_fault_free_max = 0.0;
+  for (long k = W; k < k_stuck; ++k) {
+    fault_free_max = std::max(fault_free_max, t.residual(0, k));
+    err_fault_free_max = std::max(err_fault_free_max, t.residual(1, k));
+  }
+  for (long k = k_stuck + W; k < k_scaled; ++k) err_during_stuck_max = std::max(err_during_stuck_max, t.residual(1, k));
+  EXPECT_LT(fault_free_max, 3.0);
+  EXPECT_LT(err_during_stuck_max, err_fault_free_max) << "K = 0: the prediction error does not collapse";
+  double before = 0.0, after = 0.0;
+  for (long k = W; k < k_scaled; ++k) before += t.residual(2, k) / (k_scaled - W);
+  for (long k = k_scaled + W; k < N; ++k) after += t.residual(2, k) / (N - k_scaled - W);
+  EXPECT_NEAR(after / before, 4.0, 1.0) << "factor 0.5: a quarter of the increment energy";
+}
+
+TEST(FdiMonitor, CollapseThresholdsHoldOnlyForTheirSignal) {
+  const TwoChannel sys;
+  MonitorConfig c;
+  ResidualSpec flat{"y0.flat", {"y0"}, {}, 10};
+  flat.collapse = true;
+  c.residuals = {{"y0", {}, {}, 1}, flat};
+  c.thresholds = Thresholds({"y0", "y0.flat"}, 5.0);
+  c.thresholds[1].collapse_of = CollapseSignal::kIncrement;
+  EXPECT_NO_THROW(FdiMonitor(sys.bank(), c, kDt));
+  c.thresholds[1].collapse_of = CollapseSignal::kPredictionError;
+  try {
+    FdiMonitor mon(sys.bank(), c, kDt);
+    FAIL();
+  } catch (const MonitorConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'y0.flat' was calibrated on the collapse of the prediction error"),
+              std::string::npos) << e.what();
+  }
+  c.thresholds[1].collapse_of.reset();
+  c.thresholds[0].collapse_of = CollapseSignal::kIncrement;  // y0 is not a collapse residual
+  EXPECT_THROW(FdiMonitor(sys.bank(), c, kDt), MonitorConfigError);
+  EXPECT_EQ(ParseCollapseSignal(CollapseSignalName(CollapseSignal::kPredictionError)), CollapseSignal::kPredictionError);
+  EXPECT_THROW(ParseCollapseSignal("variance"), MonitorConfigError);
+}
+
 TEST(FdiMonitor, ConfigurationErrors) {
   const TwoChannel sys;
   const Bank bank = sys.bank();

@@ -124,6 +124,40 @@ TEST(ThresholdIo, BadInputsAreLocatedErrors) {
   EXPECT_EQ(ThresholdsFromYaml(text, "thr.yaml").report.options.min_tail_events, 5.0);  // optional
 }
 
+// A collapse residual's threshold carries the signal it was calibrated on; a .flat channel of a file
+// written before the key was calibrated on the prediction error.
+TEST(ThresholdIo, CollapseSignalRoundTripAndOldFiles) {
+  CalibrationReport rep = SampleReport();
+  rep.channels.push_back({"gyro_x.flat", 4.5, 3.75, "tail", 1.2, 0.6, 4.2, 0, 0.04});
+  rep.channels.push_back({"gyro_y.flat", 4.5, 3.75, "tail", 1.2, 0.6, 4.2, 0, 0.04});
+  MonitorConfig cfg = SampleConfig();
+  ResidualSpec a{"gyro_x.flat", {"gyro_x"}, {}, 100};
+  a.collapse = true;
+  ResidualSpec b = a;
+  b.channel = "gyro_y.flat";
+  b.collapse_of = CollapseSignal::kPredictionError;
+  cfg.residuals = {a, b};
+  const std::string text = ThresholdsToYaml(rep, cfg);
+  EXPECT_NE(text.find("collapse_of: increment"), std::string::npos) << text;
+  EXPECT_NE(text.find("collapse_of: error"), std::string::npos) << text;
+  const ThresholdFile f = ThresholdsFromYaml(text, "thr.yaml");
+  ASSERT_EQ(f.thresholds.size(), 4u);
+  EXPECT_FALSE(f.thresholds[0].collapse_of.has_value());
+  EXPECT_EQ(f.thresholds[2].collapse_of, CollapseSignal::kIncrement);
+  EXPECT_EQ(f.thresholds[3].collapse_of, CollapseSignal::kPredictionError);
+  std::string old = text;
+  old.replace(old.find(", collapse_of: increment"), 24, "");
+  EXPECT_EQ(ThresholdsFromYaml(old, "thr.yaml").thresholds[2].collapse_of, CollapseSignal::kPredictionError);
+  std::string bad = text;
+  bad.replace(bad.find("collapse_of: increment"), 22, "collapse_of: variance");
+  try {
+    ThresholdsFromYaml(bad, "thr.yaml");
+    FAIL();
+  } catch (const ThresholdFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("channels[2].collapse_of"), std::string::npos) << e.what();
+  }
+}
+
 StateSpaceModel IdentifiedModel() {
   const auto sys = testing::RandomStableSystem(2, 2, 31);
   testing::Gaussian g(32);

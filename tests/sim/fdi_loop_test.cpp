@@ -73,16 +73,15 @@ struct Case {
   std::set<std::string> miss;  // channels where this fault is known to go undetected (see below)
 };
 
-// Known misses, all measured and explained in the README ("What the bank detects"):
-// - gps_y hovers near 0 m in the local frame (the start point is the origin): a zero or a factor
-//   0.5 on a reading near zero changes it by centimetres, below the DGPS noise floor of its observer;
-// - stuck at the last value on acc_y and gps_z: their observers' errors do not collapse enough
-//   (acc_y is dominated by turbulence the observer cannot predict even with a live sensor).
+// Known misses (none now): the frozen-sensor residuals <channel>.flat on the sensors' increments
+// (monitor.yaml) see a stuck or scaled sensor even where the observer is a weak predictor (acc_y,
+// dominated by turbulence; gps_y, hovering near 0 m in the local frame). Before them, stuck on
+// acc_y, gps_y and gps_z, and zero and factor 0.5 on gps_y, went undetected.
 const Case kCases[] = {
-    {"stuck", "type: stuck", {"acc_y", "gps_y", "gps_z"}},
-    {"zero", "type: stuck, value: 0", {"gps_y"}},
+    {"stuck", "type: stuck", {}},
+    {"zero", "type: stuck, value: 0", {}},
     {"drift50", "type: drift, offset: 0.5, fraction: true, reference_from: BANK", {}},
-    {"mult50", "type: multiplicative, factor: 0.5", {"gps_y"}},
+    {"mult50", "type: multiplicative, factor: 0.5", {}},
 };
 
 class FdiFaultMatrix : public ::testing::TestWithParam<int> {};
@@ -251,7 +250,16 @@ TEST(FdiLoop, BadFdiSectionsNameTheKey) {
   fails(t, "fdi.thresholds");  // calibrated for the threshold detector
   t = good;
   t.replace(t.find("collapse_window: 1.0"), 20, "");
-  fails(t, "fdi");  // the thresholds name .flat residuals that do not exist
+  fails(t, "threshold for unknown residual channel 'gyro_x.flat'");  // no .flat residuals
+  t = good;
+  t.replace(t.find("collapse_window: 1.0"), 20, "collapse_window: 1.0\n  collapse_of: variance");
+  fails(t, "fdi.collapse_of");
+  t = good;
+  t.replace(t.find("collapse_window: 1.0"), 20, "collapse_of: error");
+  fails(t, "fdi.collapse_of");  // needs collapse_window
+  t = good;
+  t.replace(t.find("collapse_window: 1.0"), 20, "collapse_window: 1.0\n  collapse_of: error");
+  fails(t, "'gyro_x.flat' was calibrated on the collapse of the sensor's increments");
   t = good;
   t.replace(t.find("collapse_window: 1.0"), 20, "collapse_window: 1.0\n  envelope: {max_roll_deg: -3}");
   fails(t, "fdi.envelope.max_roll_deg");
