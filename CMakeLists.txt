@@ -19,6 +19,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # fdi/ depends on Eigen only and is built first, so that it can be built alone.
 add_subdirectory(fdi)
+# the fuzz targets need only the ULog reader: they build with HELISIM_FDI_ONLY too
+if(HELISIM_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(HELISIM_FDI_ONLY)
   return()
 endif()
@@ -49,7 +53,4 @@ endif()
 if(HELISIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
-endif()
-if(HELISIM_BUILD_FUZZ)
-  add_subdirectory(fuzz)
 endif()

@@ -66,6 +66,26 @@ std::array<std::string, 3> Str3(const YAML::Node& n, const std::string& origin, 
   return {v[0], v[1], v[2]};
 }
 
+// The same, for the required key `k` of the mapping `parent`: a missing key is named at the line
+// of the mapping that lacks it.
+YAML::Node Need(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+  const YAML::Node n = parent[k];
+  if (!n) throw LogMapError(Where(parent, origin, key) + ": missing (required)");
+  return n;
+}
+std::string Str(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+  return Str(Need(parent, k, origin, key), origin, key);
+}
+double Num(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+  return Num(Need(parent, k, origin, key), origin, key);
+}
+std::vector<std::string> StrList(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+  return StrList(Need(parent, k, origin, key), origin, key);
+}
+std::array<std::string, 3> Str3(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+  return Str3(Need(parent, k, origin, key), origin, key);
+}
+
 void CheckKeys(const YAML::Node& n, const std::string& origin, const std::string& what, std::initializer_list<const char*> keys) {
   if (!n.IsMap()) throw LogMapError(Where(n, origin, what) + ": expected a mapping");
   for (const auto& kv : n) {
@@ -79,9 +99,9 @@ void CheckKeys(const YAML::Node& n, const std::string& origin, const std::string
 }
 
 double Scale(const YAML::Node& n, const std::string& origin, const std::string& key) {
-  double s = n["scale"] ? Num(n["scale"], origin, key + ".scale") : 1.0;
+  double s = n["scale"] ? Num(n, "scale", origin, key + ".scale") : 1.0;
   if (n["sign"]) {
-    const double sg = Num(n["sign"], origin, key + ".sign");
+    const double sg = Num(n, "sign", origin, key + ".sign");
     if (sg != 1.0 && sg != -1.0) throw LogMapError(Where(n["sign"], origin, key + ".sign") + ": must be 1 or -1");
     s *= sg;
   }
@@ -91,11 +111,11 @@ double Scale(const YAML::Node& n, const std::string& origin, const std::string& 
 MapState ParseState(const YAML::Node& n, const std::string& origin, const std::string& key) {
   CheckKeys(n, origin, key, {"topic", "field", "equals", "not_equals", "scale", "sign", "margin_m", "ground"});
   MapState s;
-  s.topics = StrList(n["topic"], origin, key + ".topic");
-  s.field = Str(n["field"], origin, key + ".field");
-  if (n["equals"]) s.equals = Num(n["equals"], origin, key + ".equals");
+  s.topics = StrList(n, "topic", origin, key + ".topic");
+  s.field = Str(n, "field", origin, key + ".field");
+  if (n["equals"]) s.equals = Num(n, "equals", origin, key + ".equals");
   if (n["not_equals"]) {
-    s.equals = Num(n["not_equals"], origin, key + ".not_equals");
+    s.equals = Num(n, "not_equals", origin, key + ".not_equals");
     s.negate = true;
   }
   return s;
@@ -297,16 +317,17 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
     CheckKeys(root, origin, "map", {"name", "description", "priority", "source", "requires", "rate_group", "groups", "labels", "airborne"});
     LogMap m;
     m.origin = origin;
-    m.name = Str(root["name"], origin, "name");
-    if (root["description"]) m.description = Str(root["description"], origin, "description");
-    if (root["priority"]) m.priority = static_cast<int>(Num(root["priority"], origin, "priority"));
-    if (root["source"]) m.source = Str(root["source"], origin, "source");
+    m.name = Str(root, "name", origin, "name");
+    if (root["description"]) m.description = Str(root, "description", origin, "description");
+    if (root["priority"]) m.priority = static_cast<int>(Num(root, "priority", origin, "priority"));
+    if (root["source"]) m.source = Str(root, "source", origin, "source");
     if (m.source != "ulog" && m.source != "csv_folder")
       throw LogMapError(Where(root["source"], origin, "source") + ": must be 'ulog' or 'csv_folder'");
-    if (root["requires"]) m.requires_topics = StrList(root["requires"], origin, "requires");
-    if (root["rate_group"]) m.rate_group = Str(root["rate_group"], origin, "rate_group");
+    if (root["requires"]) m.requires_topics = StrList(root, "requires", origin, "requires");
+    if (root["rate_group"]) m.rate_group = Str(root, "rate_group", origin, "rate_group");
     const YAML::Node groups = root["groups"];
-    if (!groups || !groups.IsSequence() || groups.size() == 0) throw LogMapError(origin + ": 'groups' must be a non-empty list");
+    if (!groups || !groups.IsSequence() || groups.size() == 0)
+      throw LogMapError((groups ? Where(groups, origin, "groups") : Where(root, origin, "groups")) + ": must be a non-empty list");
     std::set<std::string> names;
     auto add_name = [&](const std::string& n, const YAML::Node& at, const std::string& key) {
       if (!names.insert(n).second) throw LogMapError(Where(at, origin, key) + ": column '" + n + "' defined twice");
@@ -316,9 +337,9 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
       const std::string gk = "groups[" + std::to_string(gi) + "]";
       CheckKeys(g, origin, gk, {"group", "topic", "instance", "flag", "optional", "channels", "vectors", "geodetic", "valid"});
       MapGroup mg;
-      mg.group = Str(g["group"], origin, gk + ".group");
-      mg.topics = StrList(g["topic"], origin, gk + ".topic");
-      if (g["instance"]) mg.instance = static_cast<int>(Num(g["instance"], origin, gk + ".instance"));
+      mg.group = Str(g, "group", origin, gk + ".group");
+      mg.topics = StrList(g, "topic", origin, gk + ".topic");
+      if (g["instance"]) mg.instance = static_cast<int>(Num(g, "instance", origin, gk + ".instance"));
       if (g["flag"]) mg.flag = g["flag"].as<bool>();
       if (g["optional"]) mg.optional = g["optional"].as<bool>();
       if (mg.flag) add_name(mg.group + "_new", g, gk + ".flag");
@@ -328,11 +349,11 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
           const std::string ck = gk + ".channels[" + std::to_string(ci) + "]";
           CheckKeys(c, origin, ck, {"name", "field", "scale", "sign", "offset", "transform"});
           MapChannel ch;
-          ch.name = Str(c["name"], origin, ck + ".name");
-          ch.field = Str(c["field"], origin, ck + ".field");
+          ch.name = Str(c, "name", origin, ck + ".name");
+          ch.field = Str(c, "field", origin, ck + ".field");
           ch.scale = Scale(c, origin, ck);
-          if (c["offset"]) ch.offset = Num(c["offset"], origin, ck + ".offset");
-          if (c["transform"]) ch.transform = Str(c["transform"], origin, ck + ".transform");
+          if (c["offset"]) ch.offset = Num(c, "offset", origin, ck + ".offset");
+          if (c["transform"]) ch.transform = Str(c, "transform", origin, ck + ".transform");
           if (!ch.transform.empty() && ch.transform != "pressure_to_altitude")
             throw LogMapError(Where(c["transform"], origin, ck + ".transform") + ": unknown transform (known: pressure_to_altitude)");
           add_name(ch.name, c, ck + ".name");
@@ -345,10 +366,10 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
           const std::string vk = gk + ".vectors[" + std::to_string(vi) + "]";
           CheckKeys(v, origin, vk, {"names", "fields", "scale", "sign", "frame"});
           MapVector mv;
-          mv.names = Str3(v["names"], origin, vk + ".names");
-          mv.fields = Str3(v["fields"], origin, vk + ".fields");
+          mv.names = Str3(v, "names", origin, vk + ".names");
+          mv.fields = Str3(v, "fields", origin, vk + ".fields");
           mv.scale = Scale(v, origin, vk);
-          const std::string fr = v["frame"] ? Str(v["frame"], origin, vk + ".frame") : "same";
+          const std::string fr = v["frame"] ? Str(v, "frame", origin, vk + ".frame") : "same";
           if (fr == "same") mv.frame = VectorFrame::kSame;
           else if (fr == "flu_to_frd") mv.frame = VectorFrame::kFluToFrd;
           else if (fr == "enu_to_ned") mv.frame = VectorFrame::kEnuToNed;
@@ -362,19 +383,19 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
         const std::string dk = gk + ".geodetic";
         CheckKeys(d, origin, dk, {"names", "lat", "lon", "alt", "deg_scale", "alt_scale"});
         MapGeodetic gd;
-        if (d["names"]) gd.names = Str3(d["names"], origin, dk + ".names");
-        gd.lat = Str(d["lat"], origin, dk + ".lat");
-        gd.lon = Str(d["lon"], origin, dk + ".lon");
-        gd.alt = Str(d["alt"], origin, dk + ".alt");
-        if (d["deg_scale"]) gd.deg_scale = Num(d["deg_scale"], origin, dk + ".deg_scale");
-        if (d["alt_scale"]) gd.alt_scale = Num(d["alt_scale"], origin, dk + ".alt_scale");
+        if (d["names"]) gd.names = Str3(d, "names", origin, dk + ".names");
+        gd.lat = Str(d, "lat", origin, dk + ".lat");
+        gd.lon = Str(d, "lon", origin, dk + ".lon");
+        gd.alt = Str(d, "alt", origin, dk + ".alt");
+        if (d["deg_scale"]) gd.deg_scale = Num(d, "deg_scale", origin, dk + ".deg_scale");
+        if (d["alt_scale"]) gd.alt_scale = Num(d, "alt_scale", origin, dk + ".alt_scale");
         for (const auto& n : gd.names) add_name(n, d, dk + ".names");
         mg.geodetic = gd;
       }
       if (g["valid"]) {
         CheckKeys(g["valid"], origin, gk + ".valid", {"field", "min"});
-        mg.valid_field = Str(g["valid"]["field"], origin, gk + ".valid.field");
-        mg.valid_min = Num(g["valid"]["min"], origin, gk + ".valid.min");
+        mg.valid_field = Str(g["valid"], "field", origin, gk + ".valid.field");
+        mg.valid_min = Num(g["valid"], "min", origin, gk + ".valid.min");
       }
       if (mg.channels.empty() && mg.vectors.empty() && !mg.geodetic)
         throw LogMapError(Where(g, origin, gk) + ": a group needs channels, vectors or geodetic");
@@ -389,10 +410,10 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
         const std::string lk = "labels[" + std::to_string(li) + "]";
         CheckKeys(l, origin, lk, {"name", "topic", "field", "equals"});
         MapLabel ml;
-        ml.name = Str(l["name"], origin, lk + ".name");
-        ml.topics = StrList(l["topic"], origin, lk + ".topic");
-        ml.field = Str(l["field"], origin, lk + ".field");
-        if (l["equals"]) ml.equals = Num(l["equals"], origin, lk + ".equals");
+        ml.name = Str(l, "name", origin, lk + ".name");
+        ml.topics = StrList(l, "topic", origin, lk + ".topic");
+        ml.field = Str(l, "field", origin, lk + ".field");
+        if (l["equals"]) ml.equals = Num(l, "equals", origin, lk + ".equals");
         add_name(ml.name, l, lk + ".name");
         m.labels.push_back(ml);
       }
@@ -406,9 +427,9 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
         const YAML::Node h = a["altitude"];
         m.airborne.altitude = ParseState(h, origin, "airborne.altitude");
         m.airborne.altitude_scale = Scale(h, origin, "airborne.altitude");
-        if (h["margin_m"]) m.airborne.margin_m = Num(h["margin_m"], origin, "airborne.altitude.margin_m");
+        if (h["margin_m"]) m.airborne.margin_m = Num(h, "margin_m", origin, "airborne.altitude.margin_m");
         if (h["ground"]) {
-          const std::string gr = Str(h["ground"], origin, "airborne.altitude.ground");
+          const std::string gr = Str(h, "ground", origin, "airborne.altitude.ground");
           if (gr != "first" && gr != "zero")
             throw LogMapError(Where(h["ground"], origin, "airborne.altitude.ground") + ": must be 'first' or 'zero'");
           m.airborne.ground_is_zero = gr == "zero";
@@ -727,6 +748,8 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
     }
     gs.push_back(std::move(gg));
   }
+  if (gs.empty())
+    throw InputError(origin + ": map '" + map.name + "' (" + map.origin + "): none of its groups has data in this log");
 
   // Grid.
   double rate = 0;

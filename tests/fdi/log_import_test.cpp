@@ -208,6 +208,27 @@ TEST(LogMaps, ErrorsNameFileLineAndKey) {
   expect_error("name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f, sign: 2}]}\n", "sign");
   expect_error("name: x\nrate_group: imu\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f}]}\n", "imu");
   expect_error("name: [x\n", "YAML");
+  // a missing required key is named at the line of the mapping that lacks it, never line 0
+  expect_error("name: x\ngroups:\n  - group: a\n    channels: [{name: c, field: f}]\n", "bad.yaml:3: groups[0].topic: missing");
+  expect_error("name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: d, field: f}]}\n  - {group: b, topic: t,\n     channels: [{name: c}]}\n",
+               "bad.yaml:5: groups[1].channels[0].field: missing");
+  expect_error("groups:\n  - {group: a, topic: t, channels: [{name: c, field: f}]}\n", "bad.yaml:1: name: missing");
+  expect_error("name: x\n", "bad.yaml:1: groups: must be a non-empty list");
+  expect_error("name: x\ngroups:\n  - {group: a, topic: t, vectors: [{names: [a, b, c]}]}\n", "bad.yaml:3: groups[0].vectors[0].fields: missing");
+}
+
+// A map whose every group is optional and absent from the log: a clear error, not an empty grid.
+TEST(LogMaps, NoGroupWithDataIsAnError) {
+  std::vector<std::uint64_t> mt;
+  const auto log = Read(ResamplerLog(&mt));
+  const LogMap map = ParseLogMap("name: opt\ngroups:\n  - {group: a, topic: nothing_t, optional: true, channels: [{name: c, field: v}]}\n",
+                                 "opt.yaml");
+  try {
+    Resample(log, map, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("none of its groups has data"), std::string::npos) << e.what();
+  }
 }
 
 TEST(LogMaps, ShippedMapsParse) {
