@@ -581,7 +581,8 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
     }
     if (r.collapse) R = 1.0 / std::max(R, 1e-300);
     residual(i) = R;
-    if (warm) {
+    // a moving average over a partly filled window is not the statistic the thresholds hold for
+    if (warm || (r.smoothing > 1 && r.ring_count < r.smoothing)) {
       statistic(i) = kNaN;
       persistent(i) = kNaN;
     } else {

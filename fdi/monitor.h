@@ -26,7 +26,10 @@
 ///   samples. Each term uses the error y - y^ formed when its observer last stepped.
 /// - The detectors start at the first sample after the warm-up (samples k with k * sample_dt <
 ///   warmup_s): statistic() and persistent_statistic() are NaN before; residual() is always reported.
-///   s~ is NaN until P statistics have been seen (after the warm-up and after every restart).
+///   s~ is NaN until P statistics have been seen (after the warm-up and after every restart). A
+///   smoothed residual starts its detector only once its window is full (a GPS .flat residual of
+///   30 samples at 10 Hz: 3 s, plus the two samples its second differences need), since an average
+///   over fewer samples is not the statistic its threshold holds for.
 /// - Envelope: a limit is violated when the value exceeds it (value == limit is inside); the vehicle
 ///   is taken to be inside before the first sample (so an outside first sample gives envelope_exit at
 ///   sample 0); with the envelope enabled a non-finite EnvelopeSample field throws InputError.

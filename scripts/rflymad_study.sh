@@ -149,14 +149,26 @@ seg = {c: json.load(open(f"{out}/case{c}/segments.json")) for c in cases}
 print(f"# RflyMAD HIL study, TestCase {', '.join(cases)}: sensor faults injected in the hover, and the motor-1 fault\n")
 print("Per case: identify on [hover start, +4.5 s], calibrate on the next 2.3 s, faults from 3 onsets in the test part "
       "(ending 0.1 s before the labelled motor fault), one fault per run, every run from the calibration start.\n")
+base = {}  # per case: (tick, residual) at which the fault-free run was in warning or alarm
+for c in cases:
+    base[c] = set()
+    f = f"{out}/case{c}/fault_free/log.csv"
+    if not os.path.exists(f): continue
+    with open(f) as fh:
+        for r in csv.DictReader(fh):
+            for key, v in r.items():
+                if key.startswith("alarm_") and v not in ("0", ""): base[c].add((round(float(r["t"]), 3), key[6:]))
 for k in kinds:
     n_cell = len(cases) * len(seg[cases[0]]["onsets"])
-    print(f"## {names[k]}\n\nN = {n_cell} per channel ({len(cases)} cases x {len(seg[cases[0]]['onsets'])} onsets); "
-          "detection = the run's fault detected on its own channel (R or its .flat twin).\n")
+    print(f"## {names[k]}\n\nN = {n_cell} per channel ({len(cases)} cases x {len(seg[cases[0]]['onsets'])} onsets). "
+          "Detected = summary.json `detected` with `detected_by` the faulty channel (its R or its .flat twin), "
+          "unless the fault-free run of the case was in alarm on that residual at that tick (then it is not the fault's). "
+          "False alarms = summary.json `false_alarms` summed over the other channels.\n")
     rows = {"mean detection time (s)": [], f"undetected of {n_cell}": [], "false alarms": [],
-            "first alarm by R / .flat": [], "alarm on another channel instead": []}
+            "detected by R / .flat": [], "undetected: own alarm, another channel first": [],
+            "undetected: own alarm is the fault-free run's": []}
     for ch in chs:
-        dts, miss, fa, by_r, by_flat, other = [], 0, 0, 0, 0, 0
+        dts, miss, fa, by_r, by_flat, other, same = [], 0, 0, 0, 0, 0, 0
         for c in cases:
             for i, on in enumerate(seg[c]["onsets"], 1):
                 d = f"{out}/case{c}/runs/{k}_{ch}_{i}"
@@ -165,15 +177,17 @@ for k in kinds:
                 s = json.load(open(f"{d}/summary.json"))
                 f0 = s["faults"][0]
                 fa += sum(v for o, v in s["false_alarms"].items() if o != ch)
+                own = [(t, r) for t, r in alarms(f"{d}/events.csv") if t >= on - 1e-9 and r in (ch, ch + ".flat")]
                 if f0["detected"] and f0["detected_by"] == ch:
+                    if own and (round(own[0][0], 3), own[0][1]) in base[c]:
+                        miss += 1; same += 1; continue
                     dts.append(max(0.0, f0["detection_time_s"]))
-                    first = [r for t, r in alarms(f"{d}/events.csv") if t >= on - 1e-9 and r in (ch, ch + ".flat")]
-                    if first and first[0].endswith(".flat"): by_flat += 1
+                    if own and own[0][1].endswith(".flat"): by_flat += 1
                     else: by_r += 1
                 else:
                     miss += 1
-                    if f0.get("detected_by"): other += 1
-        vals = [f"{sum(dts) / len(dts):.3f}" if dts else "-", str(miss), str(fa), f"{by_r} / {by_flat}", str(other)]
+                    if f0["detected"]: other += 1
+        vals = [f"{sum(dts) / len(dts):.3f}" if dts else "-", str(miss), str(fa), f"{by_r} / {by_flat}", str(other), str(same)]
         for key, v in zip(rows, vals): rows[key].append(v)
     print(head); print(rule)
     for key, v in rows.items(): print(f"| {key} | " + " | ".join(v) + " |")

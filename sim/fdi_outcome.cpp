@@ -68,11 +68,14 @@ void FdiTrace::Outcomes(const std::vector<sensors::FaultSpec>& faults, double t0
           const bool mine = own >= 0 && iso_[r][k] == own;
           if (mine && std::isfinite(stat_[r][k]) && residual_name_[r] == own)
             o.peak_statistic = std::max(o.peak_statistic, static_cast<double>(stat_[r][k]));
-          if (alarm_[r][k] != kAlarm) continue;
+          // only alarms raised in the fault's window count: one still standing from before the
+          // onset was raised for something else
+          if (alarm_[r][k] != kAlarm || (k > 0 && alarm_[r][k - 1] == kAlarm)) continue;
           if (o.detected_by.empty()) o.detected_by = names_[static_cast<size_t>(iso_[r][k])];
           if (mine && !o.detected) {
             o.detected = true;
-            o.detection_time_s = t0 + static_cast<double>(k) * dt - f.start;
+            // the first tick at or after the onset: never negative (rounding of k dt against start)
+            o.detection_time_s = std::max(0.0, t0 + static_cast<double>(k) * dt - f.start);
           }
         }
       }

@@ -53,8 +53,9 @@ struct FaultOutcome {
   std::string type;           ///< stuck, drift, multiplicative, ...
   double onset_s = 0.0;       ///< s
   double end_s = 0.0;         ///< s (the run's end when the fault lasts)
-  bool detected = false;      ///< an alarm (level 2) on `channel` in [onset, end]
-  std::string detected_by;    ///< residual channel of the first alarm in [onset, end] ("" if none)
+  bool detected = false;      ///< an alarm (level 2) on `channel` raised in [onset, end]
+  std::string detected_by;    ///< channel isolated by the first alarm raised in [onset, end] ("" if
+                              ///< none); an alarm standing since before the onset does not count
   double detection_time_s = -1.0;  ///< s from onset to the first alarm on `channel` (-1 if none)
   double peak_statistic = 0.0;     ///< max persistent statistic of `channel` in [onset, end] (ROC)
 };

@@ -114,8 +114,11 @@ int DoFdi(const FdiArgs& a) {
   if (!a.no_plots)
     plots = WriteFdiPlots(memory, r.residual_channels, config.thresholds, r.faults, r.false_alarms, a.out,
                           " - " + std::filesystem::path(a.log).filename().string());
-  std::printf("%ld samples, t = %.3f .. %.3f s, dt = %g s; envelope from the %s; monitor %.1f ns per sample\n", r.samples,
-              r.t_first, r.t_last, r.dt, r.envelope_source.c_str(), r.samples ? 1e9 * r.wall_s / static_cast<double>(r.samples) : 0.0);
+  const std::string envelope = r.envelope_source.rfind("none", 0) == 0
+                                   ? "envelope not checked" + r.envelope_source.substr(4)
+                                   : "envelope from the " + r.envelope_source;
+  std::printf("%ld samples, t = %.3f .. %.3f s, dt = %g s; %s; monitor %.1f ns per sample\n", r.samples, r.t_first,
+              r.t_last, r.dt, envelope.c_str(), r.samples ? 1e9 * r.wall_s / static_cast<double>(r.samples) : 0.0);
   PrintFdiReport(r.faults, r.false_alarms);
   std::printf("outputs in %s/: log.csv, events.csv, summary.json", a.out.c_str());
   for (const auto& p : plots) std::printf(", %s", std::filesystem::path(p).filename().c_str());
@@ -170,9 +173,9 @@ int DoCalibrate(const CalibrateArgs& a) {
   }
   fdi::WriteThresholdFile(a.out, report, config);
 
-  std::printf("helisim calibrate: %s on %zu log(s), %.3f h of data after the warm-up; %s detector (persistence %d)\n",
-              a.bank.c_str(), logs.size(), report.hours, fdi::DetectorTypeName(config.detector.type).c_str(),
-              config.detector.persistence);
+  std::printf("helisim calibrate: %s on %zu log(s), %.4g h (%.1f s) of data after the warm-up; %s detector (persistence %d)\n",
+              a.bank.c_str(), logs.size(), report.hours, report.hours * 3600.0,
+              fdi::DetectorTypeName(config.detector.type).c_str(), config.detector.persistence);
   std::printf("target %g false alarms per hour, margin %g (threshold = margin x level)\n", a.rate, a.margin);
   std::printf("  %-10s %12s %12s %9s %12s %10s %12s\n", "channel", "threshold", "level", "method", "max seen", "crossings",
               "est. per h");
@@ -180,9 +183,13 @@ int DoCalibrate(const CalibrateArgs& a) {
     std::printf("  %-10s %12.5g %12.5g %9s %12.5g %10ld %12.3g\n", c.channel.c_str(), c.threshold, c.level, c.method.c_str(),
                 c.max_statistic, c.crossings_at_threshold, c.expected_per_hour);
   if (a.rate * report.hours < co.min_tail_events)
-    std::printf("note: %g alarms per hour over %.3f h is fewer than %g crossings: the levels are extrapolated from the "
+    std::printf("note: %g alarms per hour over %.4g h is fewer than %g crossings: the levels are extrapolated from the "
                 "exponential tail of the largest peaks (method 'tail'); more fault-free data makes them empirical\n",
                 a.rate, report.hours, co.min_tail_events);
+  if (a.rate * report.hours < 1.0)
+    std::printf("note: %g alarms per hour over %.4g h allows less than one crossing in the data: every level is at "
+                "least the largest value seen\n",
+                a.rate, report.hours);
   std::printf("wrote %s\n", a.out.c_str());
   return 0;
 }

@@ -91,13 +91,20 @@ int RunList(const ImportArgs& a, const std::vector<fdi::LogMap>& maps) {
   }
   os << "topics (" << c.topics.size() << "):  name [instance]  messages  rate  t_log first..last\n";
   for (const auto& t : c.topics) {
-    const double span = static_cast<double>(t.max_us - t.min_us) * 1e-6;
+    // messages stamped 0 were published without a clock: rate and span from the others
+    const std::uint64_t stamped = t.count - t.zero_stamped;
+    const std::uint64_t lo = t.zero_stamped ? t.min_stamped_us : t.min_us;
+    const double span = stamped ? static_cast<double>(t.max_us - lo) * 1e-6 : 0.0;
     os << "  " << t.sub.topic << " [" << int(t.sub.multi_id) << "]  " << t.count << " msgs  ";
-    if (t.count > 1 && span > 0) os << Fixed(static_cast<double>(t.count - 1) / span, 1) << " Hz";
+    if (stamped > 1 && span > 0) os << Fixed(static_cast<double>(stamped - 1) / span, 1) << " Hz";
     else os << "- Hz";
-    if (t.count > 0)
-      os << "  " << Fixed((static_cast<double>(t.min_us) - t0) * 1e-6, 3) << " .. "
+    if (stamped > 0)
+      os << "  " << Fixed((static_cast<double>(lo) - t0) * 1e-6, 3) << " .. "
          << Fixed((static_cast<double>(t.max_us) - t0) * 1e-6, 3) << " s";
+    if (t.zero_stamped == t.count && t.count > 0)
+      os << "  every timestamp is 0 (no clock)";
+    else if (t.zero_stamped > 0)
+      os << "  (" << t.zero_stamped << " stamped 0, without a clock)";
     os << "\n    fields:";
     if (t.sub.format)
       for (const auto& f : t.sub.format->fields) os << " " << f.name;
@@ -113,8 +120,10 @@ int RunList(const ImportArgs& a, const std::vector<fdi::LogMap>& maps) {
       if (ts != 0) os << "  (changed at t_log " << Fixed((static_cast<double>(ts) - t0) * 1e-6, 3) << " s)";
       os << "\n";
     }
-    os << "logged text: " << c.texts.size() << " messages\n";
-    for (std::size_t i = 0; i < c.texts.size() && i < 10; ++i)
+    constexpr std::size_t kTextShown = 50;
+    os << "logged text: " << c.texts.size() << " messages"
+       << (c.texts.size() > kTextShown ? " (the first " + std::to_string(kTextShown) + " shown)" : std::string()) << "\n";
+    for (std::size_t i = 0; i < c.texts.size() && i < kTextShown; ++i)
       os << "  [" << Fixed((static_cast<double>(c.texts[i].timestamp_us) - t0) * 1e-6, 3) << " s] " << c.texts[i].text << "\n";
     os << "dropouts: " << c.summary.dropouts << " (" << c.summary.dropout_ms << " ms in total)\n";
   }

@@ -700,6 +700,11 @@ class CollectVisitor : public ULogVisitor {
       ti.last_us = d.timestamp_us;
       ti.min_us = std::min(ti.min_us, d.timestamp_us);
       ti.max_us = std::max(ti.max_us, d.timestamp_us);
+      if (d.timestamp_us == 0) {
+        ++ti.zero_stamped;
+      } else {
+        ti.min_stamped_us = ti.min_stamped_us == 0 ? d.timestamp_us : std::min(ti.min_stamped_us, d.timestamp_us);
+      }
       ++ti.count;
     }
     auto k = keep_id_.find(d.sub->msg_id);

@@ -202,6 +202,8 @@ struct ULogContents {
     std::uint64_t count = 0;
     std::uint64_t first_us = 0, last_us = 0;  ///< first and last `timestamp` in file order (us)
     std::uint64_t min_us = 0, max_us = 0;     ///< smallest and largest `timestamp` (us)
+    std::uint64_t zero_stamped = 0;           ///< messages with `timestamp` 0 (published without a clock)
+    std::uint64_t min_stamped_us = 0;         ///< smallest non-zero `timestamp` (0: none)
   };
   std::vector<TopicInfo> topics;
   /// Kept topic series, keyed by (topic, multi_id).

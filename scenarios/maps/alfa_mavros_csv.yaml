@@ -43,19 +43,19 @@ groups:
       alt: field.altitude
   - group: gps_vel                 # published with the fix (same stamps); flag not written
     topic: mavros-global_position-raw-gps_vel
-    vectors:
-      - names: [gps_vx, gps_vy, gps_vz]          # m/s, ENU -> NED
-        fields: [field.twist.linear.x, field.twist.linear.y, field.twist.linear.z]
-        frame: enu_to_ned
+    channels:                      # m/s, ENU -> NED; no gps_vz: ArduPilot's GPS_RAW_INT has no vertical
+      - {name: gps_vx, field: field.twist.linear.y}   # speed, so MAVROS writes 0 there
+      - {name: gps_vy, field: field.twist.linear.x}
   - group: baro
     topic: mavros-imu-atm_pressure
     flag: true
     channels:
       - {name: baro_alt, field: field.fluid_pressure, transform: pressure_to_altitude}  # Pa -> ISA altitude, m up
-  - group: rc                      # servo outputs (PWM us), ArduPilot Plane default channel order
-    topic: mavros-rc-out           # (RCMAP default: 1 aileron, 2 elevator, 3 throttle, 4 rudder; assumed)
-    channels:
-      - {name: u_aileron, field: field.channels0, scale: 0.002, offset: -3}    # (pwm - 1500) / 500
+  - group: rc                      # servo outputs (PWM us). Elevator, throttle and rudder on outputs 2-4
+    topic: mavros-rc-out           # (ArduPilot Plane's default order); the ailerons on outputs 5 and 6:
+    channels:                      # output 1 stays at 1500 us for the whole shipped flight, outputs 5 and
+                                   # 6 move together and correlate 0.72 with the roll rate
+      - {name: u_aileron, field: field.channels4, scale: 0.002, offset: -3}    # (pwm - 1500) / 500
       - {name: u_elevator, field: field.channels1, scale: 0.002, offset: -3}
       - {name: u_throttle, field: field.channels2, scale: 0.001, offset: -1}   # (pwm - 1000) / 1000
       - {name: u_rudder, field: field.channels3, scale: 0.002, offset: -3}

@@ -94,6 +94,27 @@ TEST(ThresholdCalibrator, TailExtrapolationIsCloseToTheAnalyticQuantile) {
   EXPECT_GT(a.level, 0.0);
 }
 
+// lambda T < 1 allows no crossing in the data: a lone outlier far above the exponential tail of
+// the rest sets the level (the tail fit alone would extrapolate below it).
+TEST(ThresholdCalibrator, BelowOneAllowedCrossingTheLevelIsAtLeastTheLargestValue) {
+  ThresholdCalibrator cal({"a", "b"}, kDt);
+  Feed(cal, 36000, 7);  // 0.1 h of Exp(1)
+  cal.BeginRun();
+  Eigen::VectorXd s(2);
+  s << 60.0, 1.0;  // one outlier on channel a
+  cal.Add(s, s);
+  cal.EndRun();
+  CalibrationOptions o;
+  o.false_alarms_per_hour = 1.0;  // lambda T = 0.1
+  o.margin = 1.0;
+  const CalibrationReport rep = cal.Calibrate(o);
+  EXPECT_EQ(rep.channels[0].method, "tail");
+  EXPECT_DOUBLE_EQ(rep.channels[0].level, 60.0);
+  // without the outlier, the tail level of 2 Exp(1) at 0.1 crossings in 36000 samples: 2 ln(36000 / 0.1)
+  EXPECT_NEAR(rep.channels[1].level, 2.0 * std::log(36000 / 0.1), 2.5);
+  EXPECT_GE(rep.channels[1].level, rep.channels[1].max_statistic);
+}
+
 TEST(ThresholdCalibrator, MergeIsOrderIndependentAndEqualsOnePass) {
   ThresholdCalibrator one({"a", "b"}, kDt), p1({"a", "b"}, kDt), p2({"a", "b"}, kDt), p3({"a", "b"}, kDt);
   Feed(one, 30000, 1);

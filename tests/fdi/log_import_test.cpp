@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -343,6 +344,19 @@ TEST(LogImportShipped, AlfaFolderUnitsFramesAndClock) {
   EXPECT_GT(bmin, 30.0);
   EXPECT_LT(bmax, 80.0);
   (void)gy;
+  // the aileron command moves with the roll rate (output 5 of rc/out; output 1 is constant here)
+  const auto& ua = r.Column("u_aileron");
+  double ma = 0, mg = 0;
+  for (std::size_t k = 0; k < r.rows(); ++k) ma += ua[k] / r.rows(), mg += gx[k] / r.rows();
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t k = 0; k < r.rows(); ++k) {
+    sab += (ua[k] - ma) * (gx[k] - mg);
+    saa += (ua[k] - ma) * (ua[k] - ma);
+    sbb += (gx[k] - mg) * (gx[k] - mg);
+  }
+  ASSERT_GT(saa, 0.0) << "u_aileron is constant";
+  EXPECT_GT(std::abs(sab) / std::sqrt(saa * sbb), 0.5);
+  EXPECT_EQ(std::count(r.names.begin(), r.names.end(), "gps_vz"), 0) << "MAVROS raw/gps_vel has no vertical speed";
   // level flight: specific force z about -g in FRD (FLU +g flipped)
   double az = 0;
   for (double v : r.Column("acc_z")) az += v;

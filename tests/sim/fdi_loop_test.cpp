@@ -188,6 +188,43 @@ TEST(FdiLoop, OfflineInjectionEqualsTheLoopToTheTick) {
   std::filesystem::remove(csv);
 }
 
+// An alarm standing since before a fault's onset (here mag_x, its threshold set so low that it
+// alarms from the end of the warm-up on) is not that fault's detection: detected_by names the channel
+// of the first alarm raised in the fault's window.
+TEST(FdiLoop, DetectedByIgnoresAnAlarmStandingBeforeTheOnset) {
+  const Scenario s = Load(ScenarioText("  - {channel: gyro_y, type: stuck, start: 41, duration: 10}\n", 24), "standing");
+  fdi::MonitorConfig config = s.fdi.monitor;
+  bool found = false;
+  for (auto& th : config.thresholds)
+    if (th.channel == "mag_x") {
+      th.threshold = 1e-12;
+      found = true;
+    }
+  ASSERT_TRUE(found);
+  const Scenario clean = Load(ScenarioText("", 24), "standing_clean");
+  const std::string csv = TempPath("standing_clean.csv");
+  {
+    CsvLogWriter w(csv);
+    RunOptions o;
+    o.log = &w;
+    ASSERT_EQ(sim::Run(clean, o).status, RunStatus::kCompleted);
+  }
+  LogFdiOptions lo;
+  lo.inject = s.faults;
+  lo.seed = s.seed;
+  const LogFdiResult off = RunFdiOnLog(fdi::LogTable::ReadCsv(csv), s.fdi.bank, config, lo);
+  std::filesystem::remove(csv);
+  double mag_x_alarm = -1;
+  for (const auto& e : off.events)
+    if (e.kind == "fdi_alarm" && e.channel == "mag_x" && mag_x_alarm < 0) mag_x_alarm = e.t;
+  ASSERT_GE(mag_x_alarm, 0.0);
+  ASSERT_LT(mag_x_alarm, 41.0) << "the mag_x alarm must stand before the onset";
+  ASSERT_EQ(off.faults.size(), 1u);
+  EXPECT_TRUE(off.faults[0].detected);
+  EXPECT_EQ(off.faults[0].detected_by, "gyro_y");
+  EXPECT_GT(off.faults[0].detection_time_s, 0.0);
+}
+
 // Thresholds calibrated at 1 false alarm per hour (seeds 11-30): on fault-free flights with other
 // seeds the alarms stay within what that rate allows (24 residuals, Poisson 99.9% bound).
 TEST(FdiLoop, FalseAlarmsOnOtherSeedsWithinTheCalibratedRate) {

@@ -58,6 +58,34 @@ TEST(ImportCli, AlfaFolder) {
   EXPECT_NE(l.out.find("clock: %time"), std::string::npos) << l.out;
 }
 
+// The real VTOL log's 1 s "airborne" segment is far too short for a p = 20 model: identify says so
+// (the model predicts its own data worse than their mean) and still writes the file.
+TEST(ImportCli, IdentifyWarnsOnAModelWorseThanTheMeanOnItsOwnData) {
+  const std::string log = DataDir() + "/px4/sample_log_small.ulg";
+  if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
+  const std::string csv = Tmp("small.csv"), bank = Tmp("small_bank.yaml");
+  ASSERT_EQ(Sh("import " + log + " --out " + csv).code, 0);
+  const auto r = Sh("identify " + csv + " --inputs u_roll,u_pitch,u_yaw,u_thrust --outputs gyro_x,gyro_y --per-output " +
+                    "--from 2.2 --to 3.0 --out " + bank);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: one-step VAF below 0 on the identification data itself for gyro_x"), std::string::npos)
+      << r.out;
+  EXPECT_TRUE(fs::exists(bank));
+}
+
+// --list on the SITL log: topics that carry no clock are said to, not given t_log -1.7e9 s
+TEST(ImportCli, ListSaysWhenATopicHasNoClock) {
+  const std::string log = DataDir() + "/px4/sample_px4_events.ulg";
+  if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
+  const auto l = Sh("import --list " + log);
+  ASSERT_EQ(l.code, 0) << l.out;
+  const auto at = l.out.find("rtl_time_estimate [0]");
+  ASSERT_NE(at, std::string::npos) << l.out;
+  EXPECT_NE(l.out.substr(at, 140).find("stamped 0, without a clock)"), std::string::npos) << l.out.substr(at, 140);
+  EXPECT_EQ(l.out.find("-1710773350"), std::string::npos);
+  EXPECT_NE(l.out.find("logged text: 18 messages\n"), std::string::npos);
+}
+
 TEST(ImportCli, TruncatedLogStillImportsAndReportsTheCut) {
   const std::string log = DataDir() + "/px4/sample_log_small.ulg";
   if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
