@@ -86,11 +86,8 @@ ONSET_T=$(awk -v a="$ONSET_TLOG" -v b="$T0" 'BEGIN { printf "%.3f", a - b }')
 ONSET_RAW=$(awk -F, 'FNR > 1 && (min == "" || $1 + 0 < min + 0) { min = $1 }
   FILENAME ~ /failure_status-engines/ && FNR == 2 { first = $1 } END { printf "%.3f", (first - min) / 1e9 }' "$ALFA"/*.csv)
 echo "engine failure: t_log $ONSET_TLOG s (import), $ONSET_RAW s (raw %time); grid t = t_log - $T0 -> onset at t = $ONSET_T s"
-echo "channels on the grid (default map):"; ranges alfa_default.csv 0 132 u_aileron,u_elevator,u_throttle,u_rudder,gps_vz
-echo "the default map's u_aileron (rc/out channels0) never moves; identify refuses it:"
-printf '$ %s\n' "$H identify alfa_default.csv --inputs u_aileron,u_elevator,u_throttle,u_rudder --outputs gyro_x --from 5 --to 65 --out alfa_refused.yaml"
-"$H" identify alfa_default.csv --inputs u_aileron,u_elevator,u_throttle,u_rudder --outputs gyro_x --from 5 --to 65 \
-  --out alfa_refused.yaml 2>&1 || echo "  (exit $?)"
+echo "channels on the grid (default map; u_aileron is rc/out output 5, output 1 stays at 1500 us):"
+ranges alfa_default.csv 0 132 u_aileron,u_elevator,u_throttle,u_rudder
 if [ -n "$PY" ]; then
   "$PY" - "$ALFA" <<'EOF'
 import csv, glob, sys
@@ -98,14 +95,8 @@ r = list(csv.DictReader(open(glob.glob(sys.argv[1] + '/*rc-out.csv')[0])))
 print("  rc/out PWM ranges (us):", ", ".join(f"ch{i+1} {min(int(x[f'field.channels{i}']) for x in r)}-{max(int(x[f'field.channels{i}']) for x in r)}" for i in range(8)))
 EOF
 fi
-
-say "ALFA: the same map with u_aileron from rc/out channel 5 (channels4, correlates 0.72 with gyro_x)"
-sed -e 's/^name: alfa_mavros_csv$/name: alfa_mavros_csv_aileron_ch5/' \
-    -e 's/{name: u_aileron, field: field.channels0,/{name: u_aileron, field: field.channels4,/' \
-    "$HELISIM_MAPS_DIR/alfa_mavros_csv.yaml" > alfa_aileron_ch5.yaml
-grep -q 'field: field.channels4' alfa_aileron_ch5.yaml || { echo "real_logs_check: could not derive the aileron map" >&2; exit 1; }
-run "$H" import "$ALFA/" --map alfa_aileron_ch5.yaml --out alfa.csv | sed -n 2,3p
-run "$H" import "$ALFA/" --map alfa_aileron_ch5.yaml --rate 5 --out alfa_5hz.csv | sed -n 3p
+cp alfa_default.csv alfa.csv
+run "$H" import "$ALFA/" --rate 5 --out alfa_5hz.csv | sed -n 3p
 AIN=u_aileron,u_elevator,u_throttle,u_rudder
 AOUT=gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,mag_x,mag_y,mag_z
 
