@@ -245,8 +245,9 @@ CalibrationReport ThresholdCalibrator::Calibrate(const CalibrationOptions& optio
       cc.level = u + beta * std::log(Nu / target);
     }
     cc.level = std::max(cc.level, truncated_at);  // N(h) is exact only at or above truncated_at
-    // lambda T < 1: not even one crossing is allowed in the data, so the level is at least the
-    // largest value seen (a tail fit that lands below it is contradicted by the data itself)
+    // never below the empirical level: a tail fit that allows fewer crossings than the data show
+    // is contradicted by them (with lambda T < 1, not even one is allowed: the largest value seen)
+    cc.level = std::max(cc.level, curve.Level(target));
     if (target < 1.0) cc.level = std::max(cc.level, c.max_statistic);
     if (!(cc.level > 0.0)) cc.level = std::max(1e-12, 1e-6 * std::abs(c.max_statistic));
     cc.threshold = options.margin * cc.level;

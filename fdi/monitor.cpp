@@ -631,8 +631,10 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
   const std::size_t detecting = static_cast<std::size_t>(std::count(raw_detect.begin(), raw_detect.end(), 1));
   for (std::size_t i = 0; i < nr; ++i) {
     Residual& r = residuals[i];
-    // generalized: channel i is the one whose residual is quiet while every other one detects
-    const bool d = generalized ? !raw_detect[i] && nr > 1 && detecting == nr - 1 : raw_detect[i] != 0;
+    // generalized: channel i is the one whose residual is quiet while every other one detects (a
+    // residual whose detector has not started, NaN, is not quiet)
+    const bool d = generalized ? !raw_detect[i] && std::isfinite(persistent(i)) && nr > 1 && detecting == nr - 1
+                               : raw_detect[i] != 0;
     auto detail = [&]() {
       std::string s;
       if (generalized) {

@@ -25,7 +25,8 @@
 ///   the observers it uses stepped, and holds its values in between; `smoothing` and P count residual
 ///   samples. Each term uses the error y - y^ formed when its observer last stepped.
 /// - The detectors start at the first sample after the warm-up (samples k with k * sample_dt <
-///   warmup_s): statistic() and persistent_statistic() are NaN before; residual() is always reported.
+///   warmup_s): statistic() and persistent_statistic() are NaN before; residual() is reported from
+///   the first update (an increment collapse residual's from its third: it needs two differences).
 ///   s~ is NaN until P statistics have been seen (after the warm-up and after every restart). A
 ///   smoothed residual starts its detector only once its window is full (a GPS .flat residual of
 ///   30 samples at 10 Hz: 3 s, plus the two samples its second differences need), since an average
@@ -123,6 +124,9 @@ struct ResidualSpec {
   /// its own observer (which follows its sensor). Name such a residual "<channel>.flat"; it isolates
   /// its outputs.
   bool collapse = false;
+  /// What a collapse residual averages. kIncrement takes the second differences at the residual's
+  /// updates, i.e. at the rate of its fastest observer: give it outputs of one rate (a slower
+  /// output held between its samples would add zeros).
   CollapseSignal collapse_of = CollapseSignal::kIncrement;
 };
 

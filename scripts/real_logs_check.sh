@@ -11,13 +11,16 @@
 #   HELISIM_MAPS_DIR  import maps (default: scenarios/maps of this repository)
 # If the data is absent, it says so and exits 0 ("skipped"). Needs python3 for the few numbers that
 # helisim does not print (persistence baseline, raw-data checks); without it those are skipped.
-# About 10 s on one core.
+# About 20 s on 2 cores.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 OUT=${2:-/tmp/real_logs_check}
 DATA=${HELISIM_DATA:-$ROOT/../shared/data}
 export HELISIM_MAPS_DIR=${HELISIM_MAPS_DIR:-$ROOT/scenarios/maps}
 MON="$ROOT/scenarios/banks/monitor.yaml"
+# absolute: the script works in $OUT
+if [ -d "$DATA" ]; then DATA=$(cd "$DATA" && pwd); fi
+if [ -d "$HELISIM_MAPS_DIR" ]; then HELISIM_MAPS_DIR=$(cd "$HELISIM_MAPS_DIR" && pwd); fi
 ALFA="$DATA/alfa"
 SMALL="$DATA/px4/sample_log_small.ulg"
 EVENTS="$DATA/px4/sample_px4_events.ulg"
@@ -129,11 +132,11 @@ awk -F, -v t0="$ONSET_T" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 echo "-- fdi from 100 s instead (a cold start 16 s before the onset):"
 run "$H" calibrate alfa_bank.yaml alfa.csv --config "$MON" --from 65 --to 110 --false-alarm-rate 1 --out alfa_thr110.yaml > /dev/null
 rm -rf alfa_fdi_100; run "$H" fdi alfa_bank.yaml alfa.csv --thresholds alfa_thr110.yaml --config "$MON" --from 100 --to 132 --out alfa_fdi_100 --no-plots | fdisum
-alarms alfa_fdi_100 "$ONSET_T" | head -3
+alarms alfa_fdi_100 "$ONSET_T" | sed -n 1,3p
 echo "-- the bank without the throttle input:"
 "$H" calibrate alfa_bank_nothr.yaml alfa.csv --config "$MON" --from 65 --to 105 --false-alarm-rate 1 --out alfa_thr_nothr.yaml > /dev/null
 rm -rf alfa_fdi_nothr; run "$H" fdi alfa_bank_nothr.yaml alfa.csv --thresholds alfa_thr_nothr.yaml --config "$MON" --from 65 --to 132 --out alfa_fdi_nothr --no-plots | fdisum
-alarms alfa_fdi_nothr "$ONSET_T" | head -4
+alarms alfa_fdi_nothr "$ONSET_T" | sed -n 1,4p
 
 ############################################################################ PX4 VTOL "hop"
 say "PX4 sample_log_small.ulg (real CubeOrange VTOL, v1.11): list and import with the default map"
@@ -223,7 +226,7 @@ faults:
 EOF
 cat > events_f_gyro_x_drift50.yaml <<EOF
 faults:
-  - {channel: gyro_x, type: drift, start: 15.6, offset: 0.5, fraction: true, reference_from: $OUT/events_fdi_bank.yaml}
+  - {channel: gyro_x, type: drift, start: 15.6, offset: 0.5, fraction: true, reference_from: "$OUT/events_fdi_bank.yaml"}
 EOF
 for f in gyro_y_stuck acc_x_factor gyro_x_drift50; do
   echo "-- injected: $f"

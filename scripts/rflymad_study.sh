@@ -23,11 +23,12 @@
 #
 # Usage, from the top of the repository: bash scripts/rflymad_study.sh [helisim] [outdir]
 #   helisim default build/tools/helisim; outdir default out/rflymad_study (must be empty or absent);
-#   data from $HELISIM_DATA, default ../shared/data/rflymad-hil. About 330 fdi runs, 2 at a time.
+#   data from $HELISIM_DATA/rflymad-hil, HELISIM_DATA default ../shared/data (as in
+#   scripts/real_logs_check.sh). 332 fdi runs, 2 at a time: about 100 s on 2 cores.
 set -euo pipefail
 H=${1:-build/tools/helisim}
 OUT=${2:-out/rflymad_study}
-DATA=${HELISIM_DATA:-../shared/data/rflymad-hil}
+DATA=${HELISIM_DATA:-../shared/data}/rflymad-hil
 SRC=$(pwd)
 CONFIG=$SRC/scenarios/banks/monitor.yaml
 MAPS=$SRC/scenarios/maps
@@ -66,7 +67,7 @@ throttle() { while [ "$(jobs -rp | wc -l)" -ge 2 ]; do wait -n || true; done; }
 spec() {  # fault spec of a kind for case directory $1
   case $2 in
     stuck) echo "type: stuck";;
-    drift50) echo "type: drift, offset: 0.5, fraction: true, reference_from: $1/bank.yaml";;
+    drift50) echo "type: drift, offset: 0.5, fraction: true, reference_from: \"$1/bank.yaml\"";;
     mult50) echo "type: multiplicative, factor: 0.5";;
   esac
 }
@@ -237,4 +238,6 @@ runs = len(glob.glob(f"{out}/case*/runs/*.stdout")) + 2 * len(cases)
 print(f"{runs} fdi runs, {len(failed)} failed; wall time {wall} s.")
 for f in failed: print(f"FAILED: {f} (exit {open(f).read().strip()}); see the .stderr next to it")
 EOP
-if ls "$OUT"/case*/*.FAILED "$OUT"/case*/runs/*.FAILED >/dev/null 2>&1; then exit 1; fi
+shopt -s nullglob
+failed=("$OUT"/case*/*.FAILED "$OUT"/case*/runs/*.FAILED)
+if ((${#failed[@]})); then exit 1; fi

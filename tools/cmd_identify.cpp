@@ -322,9 +322,9 @@ int RunIdentify(const IdentifyArgs& a) {
   std::string poor;
   for (const auto* m : ptrs)
     for (std::size_t i = 0; i < m->outputs.size(); ++i)
-      if (!(m->fit[i].one_step_vaf >= 0.0)) poor += (poor.empty() ? "" : ", ") + m->outputs[i];
+      if (!(m->fit[i].one_step_vaf >= 0.0)) poor += (poor.empty() ? "" : ", ") + m->outputs[i];  // NaN too
   if (!poor.empty())
-    std::cerr << "helisim identify: warning: one-step VAF below 0 on the identification data itself for " << poor
+    std::cerr << "helisim identify: warning: one-step VAF below 0 (or undefined) on the identification data itself for " << poor
               << ": the model predicts worse than the mean. Too few samples per regressor, inputs that barely move, "
                  "or the wrong inputs; use more data, a smaller --markov, or check the inputs (the file is written).\n";
   os << "wrote " << (a.per_output ? "bank" : "model") << " " << a.out << "\n";

@@ -116,6 +116,7 @@ ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& ori
   if (!chans.IsSequence() || chans.size() == 0) r.Fail(chans, "channels", "expected a non-empty list of channels");
   std::set<std::string> seen;
   std::vector<std::optional<CollapseSignal>> signals;
+  bool any_signal = false;
   for (std::size_t i = 0; i < chans.size(); ++i) {
     const std::string p = "channels[" + std::to_string(i) + "]";
     const YAML::Node c = chans[i];
@@ -140,8 +141,7 @@ ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& ori
     if (cc.crossings_at_threshold < 0) r.Fail(c["crossings_at_threshold"], p + ".crossings_at_threshold", "must be >= 0");
     cc.expected_per_hour = r.Checked(c["expected_per_hour"], p + ".expected_per_hour",
                                      [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
-    // collapse residuals: the signal they were calibrated on; files without the key predate the
-    // increment signal and were calibrated on the prediction error
+    // collapse residuals: the signal they were calibrated on (see the legacy rule below)
     std::optional<CollapseSignal> signal;
     if (c["collapse_of"]) {
       try {
@@ -149,12 +149,16 @@ ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& ori
       } catch (const MonitorConfigError& e) {
         r.Fail(c["collapse_of"], p + ".collapse_of", e.what());
       }
-    } else if (IsCollapseResidual(cc.channel)) {
-      signal = CollapseSignal::kPredictionError;
+      any_signal = true;
     }
     signals.push_back(signal);
     rep.channels.push_back(cc);
   }
+  // a file with no collapse_of at all predates the key: its .flat channels (the name every tool gave
+  // a collapse residual then) were calibrated on the prediction error
+  if (!any_signal)
+    for (std::size_t i = 0; i < signals.size(); ++i)
+      if (IsCollapseResidual(rep.channels[i].channel)) signals[i] = CollapseSignal::kPredictionError;
   f.thresholds = ThresholdCalibrator::Thresholds(rep);
   for (std::size_t i = 0; i < f.thresholds.size(); ++i) f.thresholds[i].collapse_of = signals[i];
   return f;

@@ -16,7 +16,8 @@
 ///     - {channel: gyro_x, threshold: 31.2, level: 26, method: empirical, mean: 1.01, stddev: 1.43,
 ///        max_statistic: 40.1, crossings_at_threshold: 1, expected_per_hour: 0.4}
 ///     - {channel: gyro_x.flat, ..., collapse_of: increment}   # collapse residuals: increment | error
-///                                        # (absent on a .flat channel: error, the files before the key)
+///                                        # (in a file with no collapse_of at all, written before the
+///                                        # key, the .flat channels were calibrated on error)
 /// The detector and structure are those the statistics were computed with: a monitor using the
 /// thresholds must use the same.
 

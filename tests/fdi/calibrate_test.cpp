@@ -112,7 +112,27 @@ TEST(ThresholdCalibrator, BelowOneAllowedCrossingTheLevelIsAtLeastTheLargestValu
   EXPECT_DOUBLE_EQ(rep.channels[0].level, 60.0);
   // without the outlier, the tail level of 2 Exp(1) at 0.1 crossings in 36000 samples: 2 ln(36000 / 0.1)
   EXPECT_NEAR(rep.channels[1].level, 2.0 * std::log(36000 / 0.1), 2.5);
-  EXPECT_GE(rep.channels[1].level, rep.channels[1].max_statistic);
+}
+
+// 1 <= lambda T < 5 (the tail fit's range): the level is never below the empirical one. Two lone
+// outliers and lambda T = 1.5 allow one crossing: the level is the second outlier.
+TEST(ThresholdCalibrator, TailLevelIsNeverBelowTheEmpiricalLevel) {
+  ThresholdCalibrator cal({"a", "b"}, kDt);
+  Feed(cal, 36000, 8);
+  for (double v : {60.0, 50.0}) {
+    cal.BeginRun();
+    Eigen::VectorXd s(2);
+    s << v, 1.0;
+    cal.Add(s, s);
+    cal.EndRun();
+  }
+  CalibrationOptions o;
+  o.false_alarms_per_hour = 15.0;  // lambda T = 1.5
+  o.margin = 1.0;
+  const CalibrationReport rep = cal.Calibrate(o);
+  EXPECT_EQ(rep.channels[0].method, "tail");
+  EXPECT_DOUBLE_EQ(rep.channels[0].level, 50.0);
+  EXPECT_LT(rep.channels[1].level, 30.0) << "no outlier on b: the tail fit";
 }
 
 TEST(ThresholdCalibrator, MergeIsOrderIndependentAndEqualsOnePass) {

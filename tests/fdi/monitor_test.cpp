@@ -400,6 +400,30 @@ TEST(FdiMonitor, GeneralizedSchemeIsolatesOneFault) {
   }
 }
 
+// Generalized: a residual whose detector has not started (its window still filling) is not "the
+// quiet one". Faults on b and c make residuals b and c detect; a's residual, smoothed over more
+// samples than the run has, must not be declared for being NaN.
+TEST(FdiMonitor, GeneralizedNeverDeclaresAResidualThatHasNotStarted) {
+  const StateSpaceModel m = ThreeOutputModel();
+  Bank bank;
+  bank.models = {m};
+  Eigen::MatrixXd u, y;
+  const double sb = 40.0 * std::sqrt(m.innovation_covariance(1, 1)) * m.output_scale(1);
+  const double sc = 40.0 * std::sqrt(m.innovation_covariance(2, 2)) * m.output_scale(2);
+  SimulateInnovationForm(m, 600, 41, [&](int j, long k) { return k >= 300 ? (j == 1 ? sb : j == 2 ? sc : 0.0) : 0.0; },
+                         u, y);
+  MonitorConfig cfg;
+  cfg.structure = BankStructure::kGeneralized;
+  cfg.residuals = {{"a", {}, {}, 1000}, {"b", {}, {}, 1}, {"c", {}, {}, 1}};
+  cfg.thresholds = Thresholds({"a", "b", "c"}, 60.0);
+  FdiMonitor mon(bank, cfg, kDt);
+  const Trace t = RunMonitor(mon, u, y);
+  EXPECT_GT(t.persistent(1, 400), 60.0);
+  EXPECT_GT(t.persistent(2, 400), 60.0);
+  EXPECT_TRUE(std::isnan(t.persistent(0, 599)));
+  EXPECT_TRUE(OfKind(t.events, "fdi_alarm").empty());
+}
+
 TEST(GeneralizedObservers, VirtualSensorNeverSeesItsOwnOutput) {
   const StateSpaceModel m = ThreeOutputModel();
   GeneralizedObservers clean(m), faulty(m);
@@ -534,6 +558,29 @@ TEST(FdiMonitor, IncrementCollapseResidualSeesAStuckOrScaledSensor) {
   for (long k = W; k < k_scaled; ++k) before += t.residual(2, k) / (k_scaled - W);
   for (long k = k_scaled + W; k < N; ++k) after += t.residual(2, k) / (N - k_scaled - W);
   EXPECT_NEAR(after / before, 4.0, 1.0) << "factor 0.5: a quarter of the increment energy";
+}
+
+// A smoothed residual starts its detector only once its window is full: with no warm-up and a
+// window of W samples, the statistic is NaN through update W - 1 and finite from update W (the
+// increment collapse residual: two updates later, its first two give no second difference).
+TEST(FdiMonitor, SmoothedResidualStartsItsDetectorWithAFullWindow) {
+  const TwoChannel sys;
+  Eigen::MatrixXd u, y;
+  sys.Simulate(100, 31, [](int, long) { return 0.0; }, u, y);
+  const int W = 20;
+  MonitorConfig cfg;
+  cfg.warmup_s = 0.0;
+  ResidualSpec flat{"y0.flat", {"y0"}, {}, W};
+  flat.collapse = true;
+  cfg.residuals = {{"y0", {}, {}, 1}, {"y1", {}, {}, W}, flat};
+  FdiMonitor mon(sys.bank(), cfg, kDt);
+  const Trace t = RunMonitor(mon, u, y);
+  EXPECT_TRUE(std::isfinite(t.persistent(0, 0))) << "no smoothing: from the first sample";
+  EXPECT_TRUE(std::isnan(t.persistent(1, W - 2)));
+  EXPECT_TRUE(std::isfinite(t.persistent(1, W - 1)));
+  EXPECT_TRUE(std::isfinite(t.residual(1, 0))) << "the residual itself is reported from the first sample";
+  EXPECT_TRUE(std::isnan(t.persistent(2, W)));
+  EXPECT_TRUE(std::isfinite(t.persistent(2, W + 1)));
 }
 
 TEST(FdiMonitor, CollapseThresholdsHoldOnlyForTheirSignal) {

@@ -145,9 +145,15 @@ TEST(ThresholdIo, CollapseSignalRoundTripAndOldFiles) {
   EXPECT_FALSE(f.thresholds[0].collapse_of.has_value());
   EXPECT_EQ(f.thresholds[2].collapse_of, CollapseSignal::kIncrement);
   EXPECT_EQ(f.thresholds[3].collapse_of, CollapseSignal::kPredictionError);
-  std::string old = text;
-  old.replace(old.find(", collapse_of: increment"), 24, "");
-  EXPECT_EQ(ThresholdsFromYaml(old, "thr.yaml").thresholds[2].collapse_of, CollapseSignal::kPredictionError);
+  std::string one = text;  // a file with the key: a channel without it states nothing
+  one.replace(one.find(", collapse_of: increment"), 24, "");
+  EXPECT_FALSE(ThresholdsFromYaml(one, "thr.yaml").thresholds[2].collapse_of.has_value());
+  std::string old = one;  // a file without the key at all predates it: .flat channels were on the error
+  old.replace(old.find(", collapse_of: error"), 20, "");
+  const ThresholdFile of = ThresholdsFromYaml(old, "thr.yaml");
+  EXPECT_EQ(of.thresholds[2].collapse_of, CollapseSignal::kPredictionError);
+  EXPECT_EQ(of.thresholds[3].collapse_of, CollapseSignal::kPredictionError);
+  EXPECT_FALSE(of.thresholds[0].collapse_of.has_value());
   std::string bad = text;
   bad.replace(bad.find("collapse_of: increment"), 22, "collapse_of: variance");
   try {

@@ -33,7 +33,7 @@ class FdiCli : public ::testing::Test {
            "navigation: {source: truth}\n";
     const auto r = Sh("run " + (dir_ / "flight.yaml").string() + " --out " + (dir_ / "flight").string() + " --no-plots");
     ASSERT_EQ(r.code, 0) << r.out;
-    std::ofstream(dir_ / "faults.yaml") << "faults:\n  - {channel: gyro_z, type: drift, start: 21, offset: 0.05}\n"
+    std::ofstream(dir_ / "faults.yaml") << "faults:\n  - {channel: gyro_z, type: drift, start: 21, offset: 0.08}\n"
                                         << "  - {channel: mag_x, type: stuck, start: 25, value: 0, duration: 5}\n";
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }

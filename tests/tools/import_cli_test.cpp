@@ -68,7 +68,7 @@ TEST(ImportCli, IdentifyWarnsOnAModelWorseThanTheMeanOnItsOwnData) {
   const auto r = Sh("identify " + csv + " --inputs u_roll,u_pitch,u_yaw,u_thrust --outputs gyro_x,gyro_y --per-output " +
                     "--from 2.2 --to 3.0 --out " + bank);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("warning: one-step VAF below 0 on the identification data itself for gyro_x"), std::string::npos)
+  EXPECT_NE(r.out.find("warning: one-step VAF below 0 (or undefined) on the identification data itself for gyro_x"), std::string::npos)
       << r.out;
   EXPECT_TRUE(fs::exists(bank));
 }
