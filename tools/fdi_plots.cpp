@@ -9,6 +9,20 @@
 namespace helisim::tools {
 namespace {
 
+// Plots draw a frozen-sensor statistic at most this many times its threshold.
+constexpr double kFlatPlotCap = 1000.0;
+
+// Clips finite values above cap to cap; true if any was clipped.
+bool ClipAt(std::vector<double>* y, double cap) {
+  bool any = false;
+  for (double& v : *y)
+    if (v > cap) {
+      v = cap;
+      any = true;
+    }
+  return any;
+}
+
 double ThresholdOf(const std::vector<fdi::ChannelThreshold>& thresholds, const std::string& ch) {
   for (const auto& t : thresholds)
     if (t.channel == ch) return t.threshold;
@@ -94,16 +108,20 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
     if (log.Has("res_" + flat)) {
       plot::Panel c;
       c.title = "(c) frozen-sensor residual " + flat + ": 1 / (energy averaged over the collapse window)";
+      const double hf = ThresholdOf(thresholds, flat);
       c.xlabel = "t (s)";
-      c.ylabel = "1 / mean R (-)";
+      c.ylabel = "1 / mean energy (-)";
       c.log_y = true;
       plot::Series flat_stat;
       flat_stat.label = flat;
       flat_stat.x = t;
       flat_stat.y = log.Column(StatColumn(log, flat));
+      // a stuck sensor's energy is exactly 0 (the statistic 1e300): drawn at the cap, so that the
+      // fault-free part stays readable
+      if (std::isfinite(hf) && ClipAt(&flat_stat.y, kFlatPlotCap * hf))
+        c.title += " (clipped at " + std::to_string(static_cast<int>(kFlatPlotCap)) + " x threshold)";
       flat_stat.color = 5;
       c.series.push_back(flat_stat);
-      const double hf = ThresholdOf(thresholds, flat);
       if (std::isfinite(hf)) c.hlines.push_back({hf, "threshold", 1, true});
       c.shades = b.shades;
       c.vlines = b.vlines;
@@ -132,6 +150,7 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
       p.ylabel = "statistic / threshold (-)";
       p.log_y = true;
       int color = 0;
+      bool clipped = false;
       for (const auto& ch : channels) {
         if (fdi::IsCollapseResidual(ch) != (flat == 1)) continue;
         const double h = ThresholdOf(thresholds, ch);
@@ -141,9 +160,11 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
         s.x = t;
         s.y = log.Column(StatColumn(log, ch));
         for (double& v : s.y) v /= h;
+        if (flat == 1 && ClipAt(&s.y, kFlatPlotCap)) clipped = true;
         s.color = color++;
         p.series.push_back(s);
       }
+      if (clipped) p.title += " (clipped at " + std::to_string(static_cast<int>(kFlatPlotCap)) + ")";
       p.hlines.push_back({1.0, "threshold", -1, true});
       for (const auto& f : faults) p.shades.push_back({f.onset_s, f.end_s, p.shades.empty() ? "fault active" : ""});
       if (!p.series.empty()) fig.panels.push_back(p);
