@@ -56,21 +56,6 @@ Eigen::VectorXd ErrorRate(const State& x0, const Eigen::VectorXd& dx, const Cont
   return e;
 }
 
-Eigen::VectorXd ToVector(const Controls& u) {
-  Eigen::VectorXd v(kNumInputs);
-  v << u.col, u.lat, u.lon, u.ped;
-  return v;
-}
-
-Controls ToControls(const Eigen::VectorXd& v) {
-  Controls u;
-  u.col = v[0];
-  u.lat = v[1];
-  u.lon = v[2];
-  u.ped = v[3];
-  return u;
-}
-
 }  // namespace
 
 State ApplyError(const State& x0, const Eigen::VectorXd& dx16) {
@@ -95,6 +80,21 @@ Eigen::VectorXd ErrorBetween(const State& x0, const State& x) {
   return e;
 }
 
+Eigen::VectorXd ControlsToVector(const Controls& u) {
+  Eigen::VectorXd v(kNumInputs);
+  v << u.col, u.lat, u.lon, u.ped;
+  return v;
+}
+
+Controls ControlsFromVector(const Eigen::VectorXd& v) {
+  Controls u;
+  u.col = v[0];
+  u.lat = v[1];
+  u.lon = v[2];
+  u.ped = v[3];
+  return u;
+}
+
 LinearModel Linearize(const State& x0, const Controls& u0, const Wind& wind,
                       const VehicleParams& p, const Environment& env) {
   LinearModel m;
@@ -117,14 +117,14 @@ LinearModel Linearize(const State& x0, const Controls& u0, const Wind& wind,
     m.A.col(j) = (ErrorRate(x0, dp, u0, wind, p, env) - ErrorRate(x0, dm, u0, wind, p, env)) /
                  (2.0 * h);
   }
-  const Eigen::VectorXd uv = ToVector(u0);
+  const Eigen::VectorXd uv = ControlsToVector(u0);
   for (int j = 0; j < kNumInputs; ++j) {
     const double h = 1e-6;
     Eigen::VectorXd up = uv, um = uv;
     up[j] += h;
     um[j] -= h;
-    m.B.col(j) = (ErrorRate(x0, e0, ToControls(up), wind, p, env) -
-                  ErrorRate(x0, e0, ToControls(um), wind, p, env)) /
+    m.B.col(j) = (ErrorRate(x0, e0, ControlsFromVector(up), wind, p, env) -
+                  ErrorRate(x0, e0, ControlsFromVector(um), wind, p, env)) /
                  (2.0 * h);
   }
   return m;

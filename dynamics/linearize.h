@@ -20,6 +20,10 @@ namespace helisim::dynamics {
 constexpr int kNumErrorStates = 16;
 constexpr int kNumInputs = 4;
 
+/// The controls as the input vector of the linear models, (col, lat, lon, ped) in rad, and back.
+Eigen::VectorXd ControlsToVector(const Controls& u);
+Controls ControlsFromVector(const Eigen::VectorXd& v);
+
 /// dx' = A dx + B du, continuous time. A: 16x16, B: 16x4.
 struct LinearModel {
   Eigen::MatrixXd A, B;

@@ -67,4 +67,17 @@ for k, name in kinds:
                 else: missed += 1
             row.append(("%.2f" % (sum(times) / len(times)) if times else "—") + (" (%d)" % missed if missed else ""))
         print("| %s | %s | " % (name if i == 0 else "", label) + " | ".join(row) + " |")
+# false alarms (summary.json false_alarms: alarms on a channel without an active fault), per method
+print()
+for m, label in methods:
+    seen = {}
+    for seed in (21, 22):
+        for k, _ in kinds:
+            for ch in order:
+                fa = json.load(open("%s/%s_%d_%s_%s/summary.json" % (out, m, seed, ch, k)))["false_alarms"]
+                for c, n in fa.items():
+                    if n: seen.setdefault((seed, c), []).append(n)
+    total = sum(sum(v) for v in seen.values())
+    where = ", ".join("%s seed %d in %d runs" % (c, seed, len(v)) for (seed, c), v in sorted(seen.items()))
+    print("false alarms, %s: %d over %d runs%s" % (label, total, 2 * len(kinds) * len(order), (": " + where) if where else ""))
 EOP

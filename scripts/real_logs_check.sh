@@ -96,6 +96,12 @@ if [ -n "$PY" ]; then
 import csv, glob, sys
 r = list(csv.DictReader(open(glob.glob(sys.argv[1] + '/*rc-out.csv')[0])))
 print("  rc/out PWM ranges (us):", ", ".join(f"ch{i+1} {min(int(x[f'field.channels{i}']) for x in r)}-{max(int(x[f'field.channels{i}']) for x in r)}" for i in range(8)))
+g = list(csv.DictReader(open("alfa_default.csv")))
+a, w = [float(x["u_aileron"]) for x in g], [float(x["gyro_x"]) for x in g]
+ma, mw = sum(a) / len(a), sum(w) / len(w)
+sab = sum((p - ma) * (q - mw) for p, q in zip(a, w))
+saa, sww = sum((p - ma) ** 2 for p in a), sum((q - mw) ** 2 for q in w)
+print(f"  correlation of u_aileron (rc/out output 5) with gyro_x on the grid: {sab / (saa * sww) ** 0.5:.2f}")
 EOF
 fi
 cp alfa_default.csv alfa.csv

@@ -103,21 +103,6 @@ double IdealMeasurement(const SensorGeometry& g, const dynamics::VehicleParams& 
   }
 }
 
-dynamics::Controls ToControls(const VectorXd& v) {
-  dynamics::Controls u;
-  u.col = v[0];
-  u.lat = v[1];
-  u.lon = v[2];
-  u.ped = v[3];
-  return u;
-}
-
-VectorXd ToVector(const dynamics::Controls& u) {
-  VectorXd v(kNu);
-  v << u.col, u.lat, u.lon, u.ped;
-  return v;
-}
-
 dynamics::Wind WindPlus(const dynamics::Wind& w0, const Eigen::Matrix<double, kNwind, 1>& d) {
   dynamics::Wind w = w0;
   w.v_W += d.head<3>();
@@ -199,14 +184,14 @@ OutputJacobian LinearizeOutput(const SensorGeometry& g, const Scenario& s, const
     const double ym = IdealMeasurement(g, veh, env, c, dynamics::ApplyError(op.x0, -d), op.u0, op.wind0);
     j.Cx[i] = (yp - ym) / (2.0 * h);
   }
-  const VectorXd u0 = ToVector(op.u0);
+  const VectorXd u0 = dynamics::ControlsToVector(op.u0);
   for (int i = 0; i < kNu; ++i) {
     const double h = 1e-6;
     VectorXd up = u0, um = u0;
     up[i] += h;
     um[i] -= h;
-    j.Du[i] = (IdealMeasurement(g, veh, env, c, op.x0, ToControls(up), op.wind0) -
-               IdealMeasurement(g, veh, env, c, op.x0, ToControls(um), op.wind0)) /
+    j.Du[i] = (IdealMeasurement(g, veh, env, c, op.x0, dynamics::ControlsFromVector(up), op.wind0) -
+               IdealMeasurement(g, veh, env, c, op.x0, dynamics::ControlsFromVector(um), op.wind0)) /
               (2.0 * h);
   }
   for (int i = 0; i < kNwind; ++i) {
@@ -548,7 +533,7 @@ fdi::LinearGaussianSystem LinearSensorSystem(const Scenario& scenario, sensors::
   if (state_names) *state_names = names;
   sys.inputs = {"u_col", "u_lat", "u_lon", "u_ped"};
   sys.outputs = {sensors::ChannelName(channel)};
-  sys.input_offset = ToVector(op.u0);
+  sys.input_offset = dynamics::ControlsToVector(op.u0);
   sys.output_offset = VectorXd::Constant(1, sf * oj.h0 + noise.constant_bias);
   return sys;
 }

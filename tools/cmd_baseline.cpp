@@ -4,12 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "fdi/io/log_table.h"
 #include "fdi/io/model_io.h"
-#include "sim/errors.h"
 #include "sim/kalman_baseline.h"
 #include "sim/scenario.h"
 #include "tools/commands.h"
@@ -25,22 +24,9 @@ struct BaselineArgs {
   std::string out;
 };
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto b = item.find_first_not_of(" \t");
-    const auto e = item.find_last_not_of(" \t");
-    if (b == std::string::npos) throw sim::UsageError("--outputs: empty name in '" + text + "'");
-    out.push_back(item.substr(b, e - b + 1));
-  }
-  return out;
-}
-
 int RunBaseline(const BaselineArgs& a) {
   const sim::Scenario s = sim::LoadScenario(a.scenario);
-  const std::vector<std::string> outputs = SplitList(a.outputs);
+  const std::vector<std::string> outputs = fdi::SplitNames(a.outputs);
   const fdi::Bank bank = sim::KalmanBaselineBank(s, outputs, a.error, a.error_seed);
   fdi::WriteBankFile(bank, a.out);
   std::printf("%s: %zu model(s), method %s\n", a.out.c_str(), bank.models.size(),

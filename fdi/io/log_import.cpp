@@ -18,6 +18,8 @@
 #include <set>
 #include <sstream>
 
+#include "fdi/io/strict_yaml.h"
+
 namespace helisim::fdi {
 namespace {
 
@@ -443,11 +445,7 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
 }
 
 LogMap ReadLogMap(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw LogMapError(path + ": cannot open the map file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ParseLogMap(ss.str(), path);
+  return ParseLogMap(ReadWholeFile<LogMapError>(path, "map file"), path);
 }
 
 std::vector<LogMap> ReadLogMapDir(const std::string& dir) {
@@ -687,7 +685,11 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
     const std::size_t vcol = g.valid_field.empty() ? 0 : col(g.valid_field);
     // field indices looked up once, not per sample
     std::vector<std::size_t> channel_col;
-    for (const auto& c : g.channels) channel_col.push_back(col(c.field));
+    std::vector<char> to_altitude;  // the transform, decided once (ParseLogMap checked its name)
+    for (const auto& c : g.channels) {
+      channel_col.push_back(col(c.field));
+      to_altitude.push_back(c.transform == "pressure_to_altitude");
+    }
     std::vector<std::array<std::size_t, 3>> vector_col;
     for (const auto& v : g.vectors) vector_col.push_back({col(v.fields[0]), col(v.fields[1]), col(v.fields[2])});
     std::array<std::size_t, 3> geo_col{};
@@ -702,7 +704,7 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
       for (std::size_t ci = 0; ci < g.channels.size(); ++ci) {
         const auto& c = g.channels[ci];
         double x = c.scale * ts->at(i, channel_col[ci]) + c.offset;
-        if (c.transform == "pressure_to_altitude") x = 44330.77 * (1.0 - std::pow(x / 101325.0, 0.190263));
+        if (to_altitude[ci]) x = 44330.77 * (1.0 - std::pow(x / 101325.0, 0.190263));
         gg.v.push_back(x);
       }
       for (std::size_t vi = 0; vi < g.vectors.size(); ++vi) {

@@ -2,12 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
-#include <system_error>
 
 #include "fdi/io/model_io.h"
 #include "fdi/io/strict_yaml.h"

@@ -109,7 +109,6 @@ class Window {
     return static_cast<std::size_t>(std::min<std::uint64_t>(n, off_ + len_ - pos));
   }
   const std::uint8_t* At(std::uint64_t pos) const { return buf_.data() + (pos - off_); }
-  std::uint64_t total_seen() const { return off_ + len_; }
 
  private:
   Source& src_;

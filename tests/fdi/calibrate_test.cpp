@@ -30,6 +30,17 @@ void Feed(ThresholdCalibrator& cal, long n, std::uint64_t seed, long warmup = 0)
   cal.EndRun();
 }
 
+// Each value a run of one sample on channel a (channel b at 1): lone outliers.
+void FeedOutliers(ThresholdCalibrator& cal, std::initializer_list<double> values) {
+  for (double v : values) {
+    cal.BeginRun();
+    Eigen::VectorXd s(2);
+    s << v, 1.0;
+    cal.Add(s, s);
+    cal.EndRun();
+  }
+}
+
 long UpCrossings(long n, std::uint64_t seed, double h) {
   std::mt19937_64 eng(seed);
   long count = 0;
@@ -99,11 +110,7 @@ TEST(ThresholdCalibrator, TailExtrapolationIsCloseToTheAnalyticQuantile) {
 TEST(ThresholdCalibrator, BelowOneAllowedCrossingTheLevelIsAtLeastTheLargestValue) {
   ThresholdCalibrator cal({"a", "b"}, kDt);
   Feed(cal, 36000, 7);  // 0.1 h of Exp(1)
-  cal.BeginRun();
-  Eigen::VectorXd s(2);
-  s << 60.0, 1.0;  // one outlier on channel a
-  cal.Add(s, s);
-  cal.EndRun();
+  FeedOutliers(cal, {60.0});  // one outlier on channel a
   CalibrationOptions o;
   o.false_alarms_per_hour = 1.0;  // lambda T = 0.1
   o.margin = 1.0;
@@ -119,13 +126,7 @@ TEST(ThresholdCalibrator, BelowOneAllowedCrossingTheLevelIsAtLeastTheLargestValu
 TEST(ThresholdCalibrator, TailLevelIsNeverBelowTheEmpiricalLevel) {
   ThresholdCalibrator cal({"a", "b"}, kDt);
   Feed(cal, 36000, 8);
-  for (double v : {60.0, 50.0}) {
-    cal.BeginRun();
-    Eigen::VectorXd s(2);
-    s << v, 1.0;
-    cal.Add(s, s);
-    cal.EndRun();
-  }
+  FeedOutliers(cal, {60.0, 50.0});
   CalibrationOptions o;
   o.false_alarms_per_hour = 15.0;  // lambda T = 1.5
   o.margin = 1.0;

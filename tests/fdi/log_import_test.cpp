@@ -11,6 +11,7 @@
 
 #include "fdi/io/log_table.h"
 #include "tests/fdi/ulog_writer.h"
+#include "tests/shipped_data.h"
 
 namespace helisim::fdi {
 namespace {
@@ -19,8 +20,8 @@ using test_util::Pack;
 using test_util::ULogWriter;
 namespace fs = std::filesystem;
 
-std::string DataDir() { return std::string(HELISIM_SOURCE_DIR) + "/../shared/data"; }
-std::string MapsDir() { return std::string(HELISIM_SOURCE_DIR) + "/scenarios/maps"; }
+using test_data::DataDir;
+using test_data::MapsDir;
 
 ulog::ULogContents Read(const std::vector<std::uint8_t>& b) {
   return ulog::CollectULogTopicsBytes(b.data(), b.size(), "synthetic.ulg", [](const std::string&, std::uint8_t) { return true; });

@@ -9,6 +9,7 @@
 #include <iterator>
 
 #include "tests/fdi/ulog_writer.h"
+#include "tests/shipped_data.h"
 
 namespace helisim::fdi {
 namespace {
@@ -17,7 +18,7 @@ using test_util::Pack;
 using test_util::ULogWriter;
 namespace fs = std::filesystem;
 
-std::string DataDir() { return std::string(HELISIM_SOURCE_DIR) + "/../shared/data"; }
+using test_data::DataDir;
 
 std::vector<std::uint8_t> Slurp(const std::string& p) {
   std::ifstream f(p, std::ios::binary);

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <string>
 
+#include "tests/shipped_data.h"
 #include "tests/tools/cli_test_util.h"
 
 namespace {
@@ -14,7 +15,7 @@ using helisim::tools::test_util::Sh;
 using helisim::tools::test_util::Slurp;
 namespace fs = std::filesystem;
 
-std::string DataDir() { return std::string(HELISIM_SOURCE_DIR) + "/../shared/data"; }
+using helisim::test_data::DataDir;
 std::string Tmp(const std::string& name) { return ::testing::TempDir() + "/helisim_import_" + name; }
 
 TEST(ImportCli, RflyMadToCsvAndList) {
