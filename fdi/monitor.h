@@ -63,6 +63,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <memory>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -157,6 +158,11 @@ struct EnvelopeSample {
   double pitch = 0.0;             ///< rad (sign ignored)
   double roll = 0.0;              ///< rad (sign ignored)
 };
+
+/// The envelope sample of a velocity (m/s, north, east, down) and an attitude (rad).
+inline EnvelopeSample MakeEnvelopeSample(double v_north, double v_east, double v_down, double pitch, double roll) {
+  return {std::hypot(v_north, v_east), std::abs(v_down), std::abs(pitch), std::abs(roll)};
+}
 
 struct MonitorConfig {
   BankStructure structure = BankStructure::kDedicated;

@@ -96,13 +96,8 @@ LogFdiResult RunFdiOnLog(const fdi::LogTable& log, const fdi::Bank& bank, const 
     for (const auto& f : fresh) rd.fresh[f.group] = f.flags[k] != 0.0;
     injector.Apply(static_cast<long>(k), tk, &rd, &labels);
     for (size_t j = 0; j < out_index.size(); ++j) y[static_cast<Eigen::Index>(j)] = rd.value[present[out_index[j]]];
-    fdi::EnvelopeSample env;
-    if (E.size()) {
-      env.horizontal_speed = std::hypot(E(0, k), E(1, k));
-      env.vertical_speed = std::abs(E(2, k));
-      env.pitch = std::abs(E(3, k));
-      env.roll = std::abs(E(4, k));
-    }
+    const fdi::EnvelopeSample env =
+        E.size() ? fdi::MakeEnvelopeSample(E(0, k), E(1, k), E(2, k), E(3, k), E(4, k)) : fdi::EnvelopeSample{};
     if (!y.allFinite()) {
       for (size_t j = 0; j < out_index.size(); ++j)
         if (!std::isfinite(y[static_cast<Eigen::Index>(j)]))

@@ -419,14 +419,10 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
     if (monitor) {
       for (size_t i = 0; i < fdi_in.size(); ++i) mu[static_cast<Eigen::Index>(i)] = control_value(u_prev, fdi_in[i]);
       for (size_t j = 0; j < fdi_out.size(); ++j) my[static_cast<Eigen::Index>(j)] = rd.value[fdi_out[j]];
-      fdi::EnvelopeSample env;
       const bool nav_ok = nav.v_W.allFinite() && nav.q_WB.coeffs().allFinite();
       const Eigen::Vector3d v_env = s.fdi.envelope_from_truth || !nav_ok ? v_W : nav.v_W;
       const Euler e_env = s.fdi.envelope_from_truth || !nav_ok ? euler : EulerOf(nav.q_WB.normalized());
-      env.horizontal_speed = std::hypot(v_env.x(), v_env.y());
-      env.vertical_speed = std::abs(v_env.z());
-      env.pitch = std::abs(e_env.pitch);
-      env.roll = std::abs(e_env.roll);
+      const fdi::EnvelopeSample env = fdi::MakeEnvelopeSample(v_env.x(), v_env.y(), v_env.z(), e_env.pitch, e_env.roll);
       if (mu.allFinite() && my.allFinite()) {
         monitor->Step(mu, my, env);
         if (options.calibrator) options.calibrator->Add(monitor->persistent_statistic(), monitor->residual());

@@ -25,6 +25,25 @@ T Load(const std::uint8_t* p) {
   return v;
 }
 
+// One value of base type t at p (little-endian, unaligned) as a double; bool as 0/1, char as int8.
+double LoadAs(BaseType t, const std::uint8_t* p) {
+  switch (t) {
+    case BaseType::kInt8: return Load<std::int8_t>(p);
+    case BaseType::kUInt8: return Load<std::uint8_t>(p);
+    case BaseType::kInt16: return Load<std::int16_t>(p);
+    case BaseType::kUInt16: return Load<std::uint16_t>(p);
+    case BaseType::kInt32: return Load<std::int32_t>(p);
+    case BaseType::kUInt32: return Load<std::uint32_t>(p);
+    case BaseType::kInt64: return static_cast<double>(Load<std::int64_t>(p));
+    case BaseType::kUInt64: return static_cast<double>(Load<std::uint64_t>(p));
+    case BaseType::kFloat: return Load<float>(p);
+    case BaseType::kDouble: return Load<double>(p);
+    case BaseType::kBool: return Load<std::uint8_t>(p) != 0 ? 1.0 : 0.0;
+    case BaseType::kChar: return Load<std::int8_t>(p);
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 std::string Hex(std::uint64_t v) {
   std::ostringstream o;
   o << "0x" << std::hex << v;
@@ -163,22 +182,7 @@ bool DecodeValue(const std::string& key, const std::uint8_t* p, std::size_t n, V
   std::ostringstream o;
   o.precision(9);
   for (std::size_t i = 0; i < have; ++i) {
-    Field f{"", *bt, i * es};
-    double x;
-    switch (*bt) {
-      case BaseType::kInt8: x = Load<std::int8_t>(p + f.offset); break;
-      case BaseType::kUInt8: x = Load<std::uint8_t>(p + f.offset); break;
-      case BaseType::kInt16: x = Load<std::int16_t>(p + f.offset); break;
-      case BaseType::kUInt16: x = Load<std::uint16_t>(p + f.offset); break;
-      case BaseType::kInt32: x = Load<std::int32_t>(p + f.offset); break;
-      case BaseType::kUInt32: x = Load<std::uint32_t>(p + f.offset); break;
-      case BaseType::kInt64: x = static_cast<double>(Load<std::int64_t>(p + f.offset)); break;
-      case BaseType::kUInt64: x = static_cast<double>(Load<std::uint64_t>(p + f.offset)); break;
-      case BaseType::kFloat: x = Load<float>(p + f.offset); break;
-      case BaseType::kDouble: x = Load<double>(p + f.offset); break;
-      case BaseType::kBool: x = Load<std::uint8_t>(p + f.offset) != 0; break;
-      default: x = Load<std::int8_t>(p + f.offset); break;
-    }
+    const double x = LoadAs(*bt, p + i * es);
     if (i == 0) out.number = x;
     o << (i ? "," : "") << x;
   }
@@ -766,22 +770,7 @@ double DataView::Get(std::size_t index) const {
   if (!sub || !sub->format || index >= sub->format->fields.size()) return std::numeric_limits<double>::quiet_NaN();
   const Field& f = sub->format->fields[index];
   if (f.offset + BaseTypeSize(f.type) > size) return std::numeric_limits<double>::quiet_NaN();
-  const std::uint8_t* p = payload + f.offset;
-  switch (f.type) {
-    case BaseType::kInt8: return Load<std::int8_t>(p);
-    case BaseType::kUInt8: return Load<std::uint8_t>(p);
-    case BaseType::kInt16: return Load<std::int16_t>(p);
-    case BaseType::kUInt16: return Load<std::uint16_t>(p);
-    case BaseType::kInt32: return Load<std::int32_t>(p);
-    case BaseType::kUInt32: return Load<std::uint32_t>(p);
-    case BaseType::kInt64: return static_cast<double>(Load<std::int64_t>(p));
-    case BaseType::kUInt64: return static_cast<double>(Load<std::uint64_t>(p));
-    case BaseType::kFloat: return Load<float>(p);
-    case BaseType::kDouble: return Load<double>(p);
-    case BaseType::kBool: return Load<std::uint8_t>(p) != 0 ? 1.0 : 0.0;
-    case BaseType::kChar: return Load<std::int8_t>(p);
-  }
-  return std::numeric_limits<double>::quiet_NaN();
+  return LoadAs(f.type, payload + f.offset);
 }
 
 const TopicSeries* ULogContents::Find(const std::string& topic, std::uint8_t multi_id) const {
