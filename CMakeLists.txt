@@ -17,9 +17,11 @@ set(HELISIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-# fdi/ depends on Eigen only and is built first, so that it can be built alone.
+# common/ and fdi/ depend on Eigen (and yaml-cpp for the file formats) only and are built first, so
+# that the FDI can be built alone.
+add_subdirectory(common)
 add_subdirectory(fdi)
-# the fuzz targets need only the ULog reader: they build with HELISIM_FDI_ONLY too
+# the ULog fuzz target needs only the ULog reader: it builds with HELISIM_FDI_ONLY too
 if(HELISIM_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
@@ -41,7 +43,9 @@ target_link_libraries(helisim_opencv INTERFACE ${OpenCV_IMGCODECS} ${OpenCV_IMGP
 
 add_subdirectory(dynamics)
 add_subdirectory(sensors)
+add_subdirectory(logs)
 add_subdirectory(sim)
+add_subdirectory(campaign)
 add_subdirectory(tools)
 
 if(HELISIM_BUILD_TESTS)

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "fdi/io/log_import.h"
-#include "fdi/io/ulog.h"
+#include "logs/log_import.h"
+#include "logs/ulog.h"
 
 namespace {
 
@@ -17,8 +17,8 @@ void BM_ReadULog(benchmark::State& st) {
     return;
   }
   for (auto _ : st) {
-    helisim::fdi::ulog::ULogVisitor v;
-    benchmark::DoNotOptimize(helisim::fdi::ulog::ReadULogFile(kLog, v).data_messages);
+    helisim::logs::ulog::ULogVisitor v;
+    benchmark::DoNotOptimize(helisim::logs::ulog::ReadULogFile(kLog, v).data_messages);
   }
 }
 BENCHMARK(BM_ReadULog)->Unit(benchmark::kMillisecond);
@@ -28,12 +28,12 @@ void BM_ImportToCsv(benchmark::State& st) {
     st.SkipWithError("shipped log absent");
     return;
   }
-  const auto maps = helisim::fdi::ReadLogMapDir(std::string(HELISIM_SOURCE_DIR) + "/scenarios/maps");
+  const auto maps = helisim::logs::ReadLogMapDir(std::string(HELISIM_SOURCE_DIR) + "/scenarios/maps");
   for (auto _ : st) {
-    const auto log = helisim::fdi::ReadLog(kLog, maps);
-    const auto r = helisim::fdi::Resample(log, helisim::fdi::SelectMap(maps, log, false), {});
+    const auto log = helisim::logs::ReadLog(kLog, maps);
+    const auto r = helisim::logs::Resample(log, helisim::logs::SelectMap(maps, log, false), {});
     std::ostringstream os;
-    helisim::fdi::WriteImportCsv(r, os);
+    helisim::logs::WriteImportCsv(r, os);
     benchmark::DoNotOptimize(os.str().size());
   }
 }

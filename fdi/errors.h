@@ -9,11 +9,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/errors.h"
+
 namespace helisim::fdi {
 
-/// Bad input from the user (data, files, options). Exit code 2 in tools/.
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+/// Bad input from the user (data, files, options). Exit code 2 in tools/. One of the project's
+/// InputErrors (common/errors.h), so that a program catches every bad input with one type.
+struct InputError : common::InputError {
+  using common::InputError::InputError;
 };
 
 /// The identification could not produce a model from otherwise valid data.
@@ -41,26 +44,6 @@ struct ConstantInputError : InputError {
 
 /// Shapes or values of a StateSpaceModel are inconsistent (e.g. B has the wrong number of rows).
 struct ModelError : InputError {
-  using InputError::InputError;
-};
-
-/// A CSV log could not be read or parsed (file, line, column in the message).
-struct LogFormatError : InputError {
-  using InputError::InputError;
-};
-
-/// A requested column is not in the log (the message lists the available ones).
-struct MissingColumnError : InputError {
-  using InputError::InputError;
-};
-
-/// NaN or Inf (or an empty cell) in a row and column that is used.
-struct NonFiniteError : InputError {
-  using InputError::InputError;
-};
-
-/// The time column `t` is not uniformly sampled over the selected rows.
-struct NonUniformTimeError : InputError {
   using InputError::InputError;
 };
 

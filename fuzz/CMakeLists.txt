@@ -6,7 +6,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "HELISIM_BUILD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
 endif()
-add_executable(ulog_fuzz ulog_fuzz.cpp ${PROJECT_SOURCE_DIR}/fdi/io/ulog.cpp)
+add_executable(ulog_fuzz ulog_fuzz.cpp ${PROJECT_SOURCE_DIR}/logs/ulog.cpp)
 target_include_directories(ulog_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(ulog_fuzz PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 target_link_options(ulog_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -3,18 +3,18 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "fdi/io/ulog.h"
+#include "logs/ulog.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const auto c = helisim::fdi::ulog::CollectULogTopicsBytes(
+    const auto c = helisim::logs::ulog::CollectULogTopicsBytes(
         data, size, "fuzz", [](const std::string& topic, std::uint8_t) { return topic.size() % 2 == 0; });
     // touch what was kept
     double sum = 0;
     for (const auto& [k, s] : c.series)
       for (double v : s.values) sum += v;
     (void)sum;
-  } catch (const helisim::fdi::LogFormatError&) {
+  } catch (const helisim::logs::LogFormatError&) {
   }
   return 0;
 }

@@ -5,21 +5,20 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/errors.h"
+
 namespace helisim::sim {
 
-/// Bad input from a user's file (scenario, vehicle, campaign): the message names the file, line,
-/// column, key path, value and the violated constraint. tools/ maps it to exit code 2.
-struct ScenarioError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+/// Bad input from a user's file (scenario, vehicle, sensors, faults, campaign): the message names
+/// the file, line, column, key path, value and the violated constraint. tools/ maps it to exit
+/// code 2. Every reader of the project throws this one type (common/errors.h).
+using ScenarioError = common::InputError;
+
+/// An output cannot be written (directory refused, disk full). Exit code 3.
+using OutputError = common::OutputError;
 
 /// A command-line request that cannot be honoured (an output directory that is not empty).
 struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-/// An output cannot be written (directory refused, disk full).
-struct OutputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 

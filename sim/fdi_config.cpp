@@ -1,3 +1,4 @@
+#include "sim/errors.h"
 #include "sim/fdi_config.h"
 
 #include <algorithm>
@@ -16,7 +17,7 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr int kMinCollapseSamples = 30;
 
-fdi::DetectorParams ReadDetector(YamlMap m, const fdi::DetectorParams& def) {
+fdi::DetectorParams ReadDetector(common::YamlMap m, const fdi::DetectorParams& def) {
   fdi::DetectorParams d = def;
   d.type = fdi::ParseDetectorType(m.Choice("type", fdi::DetectorTypeName(def.type), {"threshold", "cusum", "glr"}));
   d.persistence = static_cast<int>(m.Integer("persistence", def.persistence, 1, 100000));
@@ -33,7 +34,7 @@ bool SameDetector(const fdi::DetectorParams& a, const fdi::DetectorParams& b) {
 
 std::string DetectorText(const fdi::DetectorParams& d) {
   return fdi::DetectorTypeName(d.type) + " (persistence " + std::to_string(d.persistence) + ", cusum_drift " +
-         FormatDouble(d.cusum_drift) + ", glr_window " + std::to_string(d.glr_window) + ")";
+         common::FormatDouble(d.cusum_drift) + ", glr_window " + std::to_string(d.glr_window) + ")";
 }
 
 }  // namespace
@@ -77,7 +78,7 @@ void ApplyThresholdFile(const std::string& path, bool explicit_detector, fdi::Mo
   config->thresholds = file.thresholds;
 }
 
-void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Bank* bank_override) {
+void ReadFdiSection(common::YamlMap m, double sample_dt, FdiSection* out, const fdi::Bank* bank_override) {
   FdiSection& f = *out;
   f.enabled = true;
   if (bank_override) {
@@ -133,7 +134,7 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
   } else if (smoothing_s > 0.0 || collapse_s > 0.0) {
     m.Fail(m.Has("smoothing") ? "smoothing" : "collapse_window", "applies to the dedicated structure's default residuals");
   }
-  for (YamlMap r : m.MapList("residuals")) {
+  for (common::YamlMap r : m.MapList("residuals")) {
     fdi::ResidualSpec spec;
     spec.channel = r.RequiredString("channel");
     spec.smoothing = static_cast<int>(r.Integer("smoothing", 1, 1, 100000));
@@ -148,7 +149,7 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
     c.residuals.push_back(spec);
   }
   {
-    YamlMap e = m.Map("envelope");
+    common::YamlMap e = m.Map("envelope");
     c.envelope.enabled = e.Bool("enabled", true);
     c.envelope.max_horizontal_speed = e.Number("max_horizontal_speed", c.envelope.max_horizontal_speed, 0.0, 1e3, "m/s");
     c.envelope.max_vertical_speed = e.Number("max_vertical_speed", c.envelope.max_vertical_speed, 0.0, 1e3, "m/s");
@@ -168,7 +169,7 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
         m.Fail("thresholds", std::string("cannot read the thresholds file: ") + e.what());
       }
     } else {
-      YamlMap t = m.Map("thresholds");
+      common::YamlMap t = m.Map("thresholds");
       for (const std::string& ch : t.Keys()) {
         fdi::ChannelThreshold th;
         th.channel = ch;
@@ -179,7 +180,7 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
     }
   }
   {
-    YamlMap r = m.Map("reconfiguration");
+    common::YamlMap r = m.Map("reconfiguration");
     f.reconfigure = r.Bool("enabled", false);
     if (f.reconfigure || r.Has("model")) {
       f.reconfiguration_model_file = r.Resolve(r.RequiredString("model"));
@@ -214,7 +215,7 @@ void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Ban
 
 FdiSection LoadFdiConfigFile(const std::string& path, const fdi::Bank& bank, double sample_dt,
                              bool* explicit_detector) {
-  YamlMap m = YamlMap::LoadFile(path);
+  common::YamlMap m = common::YamlMap::LoadFile(path);
   if (explicit_detector) *explicit_detector = m.Has("detector");
   FdiSection f;
   if (m.Has("bank")) m.Fail("bank", "the bank comes from the command line in helisim fdi; remove this key");

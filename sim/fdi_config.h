@@ -8,7 +8,7 @@
 #include <string>
 
 #include "sim/scenario.h"
-#include "sim/yaml_doc.h"
+#include "common/yaml.h"
 
 namespace helisim::sim {
 
@@ -20,7 +20,7 @@ fdi::Bank CachedModelOrBankFile(const std::string& path);
 /// Reads the section into `out` (enabled = true). `sample_dt` (s) is the rate the monitor runs at
 /// (the control tick); the monitor is built once to check the configuration against the bank.
 /// `require_bank`: false for a stand-alone config file whose bank comes from the command line.
-void ReadFdiSection(YamlMap m, double sample_dt, FdiSection* out, const fdi::Bank* bank_override = nullptr);
+void ReadFdiSection(common::YamlMap m, double sample_dt, FdiSection* out, const fdi::Bank* bank_override = nullptr);
 
 /// The section from a stand-alone YAML file (keys as in a scenario's fdi: except `bank`). With
 /// `explicit_detector`, tells whether the file set fdi.detector (a thresholds file applied later

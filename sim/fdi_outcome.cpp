@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "sim/summary.h"
-#include "sim/yaml_doc.h"
+#include "common/yaml.h"
 
 namespace helisim::sim {
 
@@ -147,22 +147,22 @@ void WriteFdiLogValues(const fdi::FdiMonitor& monitor, bool with_statistic, std:
 }
 
 std::string FdiOutcomeJson(const std::vector<FaultOutcome>& faults, const std::vector<ChannelFalseAlarms>& false_alarms) {
-  auto num = [](double v) { return std::isfinite(v) ? FormatDouble(v) : std::string("null"); };
+  auto num = [](double v) { return std::isfinite(v) ? common::FormatDouble(v) : std::string("null"); };
   std::ostringstream o;
   o << "  \"faults\": [";
   for (size_t i = 0; i < faults.size(); ++i) {
     const auto& f = faults[i];
-    o << (i ? ",\n" : "\n") << "    {\"channel\": " << JsonString(f.channel) << ", \"type\": " << JsonString(f.type)
+    o << (i ? ",\n" : "\n") << "    {\"channel\": " << common::JsonString(f.channel) << ", \"type\": " << common::JsonString(f.type)
       << ", \"onset_s\": " << num(f.onset_s) << ", \"end_s\": " << num(f.end_s)
       << ", \"detected\": " << (f.detected ? "true" : "false") << ", \"detected_by\": "
-      << (f.detected_by.empty() ? std::string("null") : JsonString(f.detected_by))
+      << (f.detected_by.empty() ? std::string("null") : common::JsonString(f.detected_by))
       << ", \"detection_time_s\": " << (f.detected ? num(f.detection_time_s) : std::string("null"))
       << ", \"peak_statistic\": " << num(f.peak_statistic) << "}";
   }
   o << (faults.empty() ? "],\n" : "\n  ],\n");
   o << "  \"false_alarms\": {";
   for (size_t i = 0; i < false_alarms.size(); ++i)
-    o << (i ? ", " : "") << JsonString(false_alarms[i].channel) << ": " << false_alarms[i].count;
+    o << (i ? ", " : "") << common::JsonString(false_alarms[i].channel) << ": " << false_alarms[i].count;
   o << "}";
   return o.str();
 }

@@ -299,8 +299,8 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
     if (s.fdi.reconfigure) {
       const fdi::StateSpaceModel& full = s.fdi.reconfiguration_model;
       if (std::abs(full.dt - dt) > 1e-9 * dt)
-        throw SetupError("the reconfiguration model's dt (" + FormatDouble(full.dt) + " s) must be the control tick (" +
-                         FormatDouble(dt) + " s)");
+        throw SetupError("the reconfiguration model's dt (" + common::FormatDouble(full.dt) + " s) must be the control tick (" +
+                         common::FormatDouble(dt) + " s)");
       stand_in = std::make_unique<fdi::GeneralizedObservers>(full);
       for (const auto& n : full.outputs) stand_in_out.push_back(channel_index(n));
       for (const auto& n : full.inputs) stand_in_in.push_back(control_index(n));
@@ -489,8 +489,8 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
       const AdvanceResult adv = integrator.AdvanceTo(static_cast<double>(k + 1) * dt, x_next.data());
       if (!adv.ok) {
         result.status = RunStatus::kIntegratorFailure;
-        result.status_reason = "integrator failed between " + FormatDouble(t) + " s and " +
-                               FormatDouble(static_cast<double>(k + 1) * dt) + " s: " + adv.message;
+        result.status_reason = "integrator failed between " + common::FormatDouble(t) + " s and " +
+                               common::FormatDouble(static_cast<double>(k + 1) * dt) + " s: " + adv.message;
         result.status_time = t;
         stopped = true;
         integrate = false;

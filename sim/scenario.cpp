@@ -1,3 +1,4 @@
+#include "sim/errors.h"
 #include "sim/scenario.h"
 #include "sim/fdi_config.h"
 
@@ -17,11 +18,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDeg = M_PI / 180.0;
 
 // Returns the sensor file the vehicle file names (resolved), or "".
-std::string ReadVehicle(YamlMap m, dynamics::VehicleParams* v, dynamics::SkidParams* skids) {
+std::string ReadVehicle(common::YamlMap m, dynamics::VehicleParams* v, dynamics::SkidParams* skids) {
   m.Fields(dynamics::VehicleParamSpecs(), v);
   const std::string sensors = m.String("sensors", "");
   *skids = dynamics::SkidParamsFor(*v, *skids);
-  YamlMap sk = m.Map("skids");
+  common::YamlMap sk = m.Map("skids");
   for (const auto& f : dynamics::SkidParamSpecs()) {
     if (std::string(f.key) == "skid_height") continue;  // the vehicle's skid_height is the one place
     skids->*(f.member) = sk.Number(f.key, skids->*(f.member), f.min, f.max, f.unit);
@@ -33,45 +34,45 @@ std::string ReadVehicle(YamlMap m, dynamics::VehicleParams* v, dynamics::SkidPar
   return sensors.empty() ? "" : m.Resolve(sensors);
 }
 
-void ReadSensors(YamlMap m, double control_dt, sensors::SensorParams* sp) {
+void ReadSensors(common::YamlMap m, double control_dt, sensors::SensorParams* sp) {
   {
-    YamlMap b = m.Map("imu");
+    common::YamlMap b = m.Map("imu");
     b.Fields(sensors::ImuParamSpecs(), &sp->imu);
     b.Finish();
   }
   {
-    YamlMap b = m.Map("mag");
+    common::YamlMap b = m.Map("mag");
     b.Fields(sensors::MagParamSpecs(), &sp->mag);
     b.Finish();
   }
   {
-    YamlMap b = m.Map("gps");
+    common::YamlMap b = m.Map("gps");
     b.Fields(sensors::GpsParamSpecs(), &sp->gps);
     b.Finish();
   }
   {
-    YamlMap b = m.Map("sonar");
+    common::YamlMap b = m.Map("sonar");
     b.Fields(sensors::SonarParamSpecs(), &sp->sonar);
     b.Finish();
   }
   {
-    YamlMap b = m.Map("rpm");
+    common::YamlMap b = m.Map("rpm");
     b.Fields(sensors::RpmParamSpecs(), &sp->rpm);
     b.Finish();
   }
   {
-    YamlMap b = m.Map("baro");
+    common::YamlMap b = m.Map("baro");
     b.Fields(sensors::BaroParamSpecs(), &sp->baro);
     b.Finish();
   }
   // noise: group targets first (each sets all its channels), then channel targets, field by field
-  YamlMap noise = m.Map("noise");
+  common::YamlMap noise = m.Map("noise");
   const char* groups[] = {"gyro", "acc", "mag", "gps_pos", "gps_vel", "sonar", "rpm", "baro"};
   for (const char* g : groups) {
     if (!noise.Has(g)) continue;
     const std::vector<sensors::Channel> chans = sensors::ResolveTarget(g);
     sensors::ChannelNoise cn = sp->noise[chans.front()];
-    YamlMap gm = noise.Map(g);
+    common::YamlMap gm = noise.Map(g);
     gm.Fields(sensors::ChannelNoiseSpecs(), &cn);
     gm.Finish();
     for (sensors::Channel c : chans) {
@@ -84,7 +85,7 @@ void ReadSensors(YamlMap m, double control_dt, sensors::SensorParams* sp) {
     const auto c = static_cast<sensors::Channel>(i);
     const char* name = sensors::ChannelName(c);
     if (!noise.Has(name)) continue;
-    YamlMap cm = noise.Map(name);
+    common::YamlMap cm = noise.Map(name);
     cm.Fields(sensors::ChannelNoiseSpecs(), &sp->noise[c]);
     cm.Finish();
   }
@@ -94,27 +95,27 @@ void ReadSensors(YamlMap m, double control_dt, sensors::SensorParams* sp) {
   m.Finish();
 }
 
-Eigen::Vector3d Vec3(YamlMap& m, const std::string& key, const Eigen::Vector3d& def, double lim, const std::string& unit) {
+Eigen::Vector3d Vec3(common::YamlMap& m, const std::string& key, const Eigen::Vector3d& def, double lim, const std::string& unit) {
   const auto v = m.Numbers(key, {def.x(), def.y(), def.z()}, 3, -lim, lim, unit);
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
-void ReadWorld(YamlMap m, WorldParams* w) {
+void ReadWorld(common::YamlMap m, WorldParams* w) {
   std::vector<std::string> types = {"flat", "slope", "height_field", "mesh"};
   ParseTerrainType(m.Choice("terrain", "flat", types), &w->terrain);
   {
-    YamlMap f = m.Map("flat");
+    common::YamlMap f = m.Map("flat");
     f.Fields(FlatTerrainParamSpecs(), &w->flat);
     f.Finish();
   }
   if (w->terrain == TerrainType::kSlope || m.Has("slope")) {
-    YamlMap sl = m.Map("slope");
+    common::YamlMap sl = m.Map("slope");
     w->slope.normal_W = Vec3(sl, "normal_W", w->slope.normal_W, 1e5, "-");
     w->slope.point_W = Vec3(sl, "point_W", w->slope.point_W, 1e5, "m");
     sl.Finish();
   }
   if (w->terrain == TerrainType::kHeightField || m.Has("height_field")) {
-    YamlMap h = m.Map("height_field");
+    common::YamlMap h = m.Map("height_field");
     h.Fields(HeightFieldParamSpecs(), &w->height_field);
     w->height_field.n_north = static_cast<int>(h.Integer("n_north", w->height_field.n_north, 2, 4096));
     w->height_field.n_east = static_cast<int>(h.Integer("n_east", w->height_field.n_east, 2, 4096));
@@ -122,7 +123,7 @@ void ReadWorld(YamlMap m, WorldParams* w) {
     h.Finish();
   }
   if (w->terrain == TerrainType::kMesh || m.Has("mesh")) {
-    YamlMap ms = m.Map("mesh");
+    common::YamlMap ms = m.Map("mesh");
     const auto v = ms.NumberList("vertices_W", {}, 9, -1e5, 1e5, "m");
     if (v.size() % 3 != 0) ms.Fail("vertices_W", "expected 3 numbers (north, east, down) per vertex");
     w->mesh.vertices_W.clear();
@@ -136,7 +137,7 @@ void ReadWorld(YamlMap m, WorldParams* w) {
     }
     ms.Finish();
   }
-  for (YamlMap b : m.MapList("boxes")) {
+  for (common::YamlMap b : m.MapList("boxes")) {
     BoxObstacle box;
     box.name = b.String("name", "");
     box.centre_W = Vec3(b, "centre_W", box.centre_W, 1e5, "m");
@@ -150,7 +151,7 @@ void ReadWorld(YamlMap m, WorldParams* w) {
   m.Finish();
 }
 
-void ReadNavigation(YamlMap m, const sensors::SensorParams& sp, bool* from_truth, NavParams* nav) {
+void ReadNavigation(common::YamlMap m, const sensors::SensorParams& sp, bool* from_truth, NavParams* nav) {
   *from_truth = m.Choice("source", "filter", {"filter", "truth"}) == "truth";
   // the flight software knows its installation: lever arms and latency default to the sensors'
   nav->gps_lever_x = sp.gps.pos_x;
@@ -164,7 +165,7 @@ void ReadNavigation(YamlMap m, const sensors::SensorParams& sp, bool* from_truth
   m.Finish();
 }
 
-sensors::FaultSpec ReadFault(YamlMap m, double duration) {
+sensors::FaultSpec ReadFault(common::YamlMap m, double duration) {
   sensors::FaultSpec f;
   f.target = m.RequiredString("channel");
   if (sensors::ResolveTarget(f.target).empty())
@@ -189,7 +190,7 @@ sensors::FaultSpec ReadFault(YamlMap m, double duration) {
   for (const auto& spec : sensors::FaultSpecNumberSpecs()) {
     if (std::string(spec.key) == "start") {
       f.start = m.RequiredNumber("start", 0.0, 1e6, "s");
-      if (f.start >= duration) m.Fail("start", "the fault starts after the end of the run (" + FormatDouble(duration) + " s)");
+      if (f.start >= duration) m.Fail("start", "the fault starts after the end of the run (" + common::FormatDouble(duration) + " s)");
       continue;
     }
     if (std::string(spec.key) == "duration" && !m.Has("duration")) continue;  // permanent
@@ -237,13 +238,13 @@ sensors::FaultSpec ReadFault(YamlMap m, double duration) {
   return f;
 }
 
-void ReadEnvironment(YamlMap m, dynamics::Environment* e) {
+void ReadEnvironment(common::YamlMap m, dynamics::Environment* e) {
   e->gravity = m.Number("gravity", e->gravity, 0.0, 20.0, "m/s^2");
   e->air_density = m.Number("air_density", e->air_density, 0.5, 1.5, "kg/m^3");
   m.Finish();
 }
 
-void ReadInitial(YamlMap m, InitialCondition* ic) {
+void ReadInitial(common::YamlMap m, InitialCondition* ic) {
   ic->north = m.Number("north", ic->north, -1e5, 1e5, "m");
   ic->east = m.Number("east", ic->east, -1e5, 1e5, "m");
   ic->altitude = m.Number("altitude", ic->altitude, 0.0, 3000.0, "m");  // <= skid height: on the ground
@@ -251,7 +252,7 @@ void ReadInitial(YamlMap m, InitialCondition* ic) {
   m.Finish();
 }
 
-void ReadIntegrator(YamlMap m, IntegratorOptions* o) {
+void ReadIntegrator(common::YamlMap m, IntegratorOptions* o) {
   const std::string method = m.Choice("method", IntegratorMethodName(o->method), IntegratorMethodNames());
   ParseIntegratorMethod(method, &o->method);
   o->rtol = m.Number("rtol", o->rtol, 1e-14, 1e-1);
@@ -264,11 +265,11 @@ void ReadIntegrator(YamlMap m, IntegratorOptions* o) {
   m.Finish();
 }
 
-void ReadWind(YamlMap m, WindParams* w, std::vector<GustParams>* gusts) {
+void ReadWind(common::YamlMap m, WindParams* w, std::vector<GustParams>* gusts) {
   m.Fields(WindParamSpecs(), w);
   const std::string bad = ValidateWind(*w);
   if (!bad.empty()) m.FailHere(bad);
-  for (YamlMap g : m.MapList("gusts")) {
+  for (common::YamlMap g : m.MapList("gusts")) {
     GustParams gp;
     g.Fields(GustParamSpecs(), &gp);
     const auto v = g.Numbers("v_W", {0.0, 0.0, 0.0}, 3, -50.0, 50.0, "m/s");
@@ -281,12 +282,12 @@ void ReadWind(YamlMap m, WindParams* w, std::vector<GustParams>* gusts) {
   m.Finish();
 }
 
-void ReadController(YamlMap m, ControllerParams* c) {
+void ReadController(common::YamlMap m, ControllerParams* c) {
   m.Fields(ControllerParamSpecs(), c);
   m.Finish();
 }
 
-void ReadSafety(YamlMap m, SafetyLimits* s) {
+void ReadSafety(common::YamlMap m, SafetyLimits* s) {
   s->max_tilt = m.Number("max_tilt_deg", s->max_tilt / kDeg, 1.0, 180.0, "deg") * kDeg;
   s->max_rate = m.Number("max_rate", s->max_rate, 0.1, 100.0, "rad/s");
   s->max_speed = m.Number("max_speed", s->max_speed, 0.1, 200.0, "m/s");
@@ -295,7 +296,7 @@ void ReadSafety(YamlMap m, SafetyLimits* s) {
   m.Finish();
 }
 
-Setpoint ReadSetpoint(YamlMap m, const InitialCondition& ic) {
+Setpoint ReadSetpoint(common::YamlMap m, const InitialCondition& ic) {
   Setpoint sp;
   sp.t0 = m.RequiredNumber("t", 0.0, 1e6, "s");
   sp.p_W.x() = m.Number("north", ic.north, -1e5, 1e5, "m");
@@ -309,7 +310,7 @@ Setpoint ReadSetpoint(YamlMap m, const InitialCondition& ic) {
   return sp;
 }
 
-Manoeuvre ReadManoeuvre(YamlMap m) {
+Manoeuvre ReadManoeuvre(common::YamlMap m) {
   Manoeuvre man;
   const std::string type = m.Choice("type", "3211", {"3211", "doublet", "sweep"});
   man.type = type == "3211" ? ManoeuvreType::k3211 : type == "doublet" ? ManoeuvreType::kDoublet : ManoeuvreType::kSweep;
@@ -335,11 +336,11 @@ Manoeuvre ReadManoeuvre(YamlMap m) {
 long Scenario::ticks() const { return std::lround(duration * control_rate); }
 
 Scenario LoadScenario(const std::string& path, const ScenarioOverrides& overrides) {
-  Overrides ov = overrides.key_paths;
+  common::Overrides ov = overrides.key_paths;
   if (overrides.seed) ov.values.emplace_back("seed", std::to_string(*overrides.seed));
-  if (overrides.duration) ov.values.emplace_back("duration", FormatDouble(*overrides.duration));
+  if (overrides.duration) ov.values.emplace_back("duration", common::FormatDouble(*overrides.duration));
 
-  YamlMap top = YamlMap::LoadFile(path, &ov);
+  common::YamlMap top = common::YamlMap::LoadFile(path, &ov);
   Scenario s;
   s.file = path;
   const long version = top.Integer("format_version", kScenarioFormatVersion, 1, 1000);
@@ -352,7 +353,7 @@ Scenario LoadScenario(const std::string& path, const ScenarioOverrides& override
   {
     const double ticks = s.duration * s.control_rate;
     if (std::abs(ticks - std::round(ticks)) > 1e-6 * std::max(1.0, ticks))
-      top.Fail("duration", "must be a whole number of control ticks (1/control_rate = " + FormatDouble(1.0 / s.control_rate) + " s)");
+      top.Fail("duration", "must be a whole number of control ticks (1/control_rate = " + common::FormatDouble(1.0 / s.control_rate) + " s)");
   }
   const std::string sensor_file = ReadVehicle(top.Map("vehicle"), &s.vehicle, &s.skids);
   ReadEnvironment(top.Map("environment"), &s.environment);
@@ -366,17 +367,17 @@ Scenario LoadScenario(const std::string& path, const ScenarioOverrides& override
   first.heading = s.initial.heading;
   s.setpoints.push_back(first);
   double last_t = 0.0;
-  for (YamlMap m : top.MapList("setpoints")) {
+  for (common::YamlMap m : top.MapList("setpoints")) {
     Setpoint sp = ReadSetpoint(m, s.initial);
-    if (sp.t0 < last_t) m.Fail("t", "set points must be listed in time order (previous t = " + FormatDouble(last_t) + " s)");
+    if (sp.t0 < last_t) m.Fail("t", "set points must be listed in time order (previous t = " + common::FormatDouble(last_t) + " s)");
     last_t = sp.t0;
     if (sp.t0 == 0.0) s.setpoints[0] = sp;
     else s.setpoints.push_back(sp);
   }
-  for (YamlMap m : top.MapList("manoeuvres")) s.manoeuvres.push_back(ReadManoeuvre(m));
+  for (common::YamlMap m : top.MapList("manoeuvres")) s.manoeuvres.push_back(ReadManoeuvre(m));
   ReadSafety(top.Map("safety"), &s.safety);
   ReadSensors(top.MapOrFile("sensors", sensor_file), s.dt(), &s.sensors);
-  for (YamlMap m : top.MapList("faults")) s.faults.push_back(ReadFault(m, s.duration));
+  for (common::YamlMap m : top.MapList("faults")) s.faults.push_back(ReadFault(m, s.duration));
   ReadWorld(top.Map("world"), &s.world);
   ReadNavigation(top.Map("navigation"), s.sensors, &s.nav_from_truth, &s.navigation);
   if (top.Has("fdi")) ReadFdiSection(top.Map("fdi"), s.dt(), &s.fdi);
@@ -390,10 +391,10 @@ Scenario LoadScenario(const std::string& path, const ScenarioOverrides& override
 }
 
 std::vector<sensors::FaultSpec> LoadFaultsFile(const std::string& path, double duration) {
-  YamlMap top = YamlMap::LoadFile(path);
+  common::YamlMap top = common::YamlMap::LoadFile(path);
   if (!top.Has("faults")) top.FailHere("a faults file has one key, faults: (a list in the scenario's faults format)");
   std::vector<sensors::FaultSpec> faults;
-  for (YamlMap m : top.MapList("faults")) faults.push_back(ReadFault(m, duration));
+  for (common::YamlMap m : top.MapList("faults")) faults.push_back(ReadFault(m, duration));
   top.Finish();
   return faults;
 }

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// A scenario: everything a run is a pure function of, loaded strictly from YAML (sim/yaml_doc.h).
+/// A scenario: everything a run is a pure function of, loaded strictly from YAML (common/yaml.h).
 ///
 /// \code{.yaml}
 /// format_version: 1
@@ -51,7 +51,7 @@
 #include "sim/navigation.h"
 #include "sim/wind.h"
 #include "sim/world.h"
-#include "sim/yaml_doc.h"
+#include "common/yaml.h"
 
 namespace helisim::sim {
 
@@ -140,7 +140,7 @@ struct Scenario {
 struct ScenarioOverrides {
   std::optional<uint64_t> seed;
   std::optional<double> duration;
-  Overrides key_paths;              ///< campaign-style key-path overrides
+  common::Overrides key_paths;              ///< campaign-style key-path overrides
 };
 
 /// Loads and validates a scenario. Throws ScenarioError naming file:line:col, key path, value and

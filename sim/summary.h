@@ -17,10 +17,5 @@ std::string SummaryJson(const Scenario& scenario, const RunResult& result, const
 /// events.csv: a header `t,kind,channel,detail`, then one line per event in time order.
 std::string EventsCsv(const RunResult& result);
 
-/// Escapes a string for a JSON string literal (quotes included).
-std::string JsonString(const std::string& s);
-
-/// Writes `text` to `path` atomically (temporary file, then rename). Throws OutputError.
-void WriteFileAtomic(const std::string& path, const std::string& text);
 
 }  // namespace helisim::sim

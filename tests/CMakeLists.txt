@@ -13,10 +13,13 @@ function(helisim_test_dir dir)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+helisim_test_dir(common helisim_common helisim_common_yaml)
 helisim_test_dir(dynamics helisim_dynamics)
 helisim_test_dir(fdi helisim_fdi helisim_fdi_io)
 helisim_test_dir(sensors helisim_sensors)
+helisim_test_dir(logs helisim_logs)
 helisim_test_dir(sim helisim_sim)
+helisim_test_dir(campaign helisim_campaign)
 helisim_test_dir(tools helisim_cli helisim_opencv)
 add_dependencies(tools_tests helisim)  # the CLI tests run the built binary
 
@@ -24,3 +27,18 @@ add_dependencies(tools_tests helisim)  # the CLI tests run the built binary
 add_test(NAME fdi_package_find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(fdi_package_find_package PROPERTIES TIMEOUT 300)
+# the campaign tests read the HDF5 export back through HDF5's C API
+target_include_directories(campaign_tests SYSTEM PRIVATE ${HELISIM_HDF5_INCLUDE_DIR})
+target_link_libraries(campaign_tests PRIVATE ${HELISIM_HDF5_LIBRARY})
+target_include_directories(tools_tests SYSTEM PRIVATE ${HELISIM_HDF5_INCLUDE_DIR})
+target_link_libraries(tools_tests PRIVATE ${HELISIM_HDF5_LIBRARY})
+
+# The layering rule (tests/layering/check_layering.cmake): no room includes a header of a room it
+# may not use; and the check itself fails on a tree that breaks the rule.
+add_test(NAME layering_forbidden_includes
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.cmake)
+add_test(NAME layering_check_catches_a_violation
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layering/fixture -DMIN_FILES=1
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.cmake)
+set_tests_properties(layering_check_catches_a_violation PROPERTIES
+  PASS_REGULAR_EXPRESSION "2 forbidden include\\(s\\):.*dynamics/vehicle.cpp:4: #include \"sensors/rng.h\".*fdi/monitor.h:3: #include \"sim/run.h\"")

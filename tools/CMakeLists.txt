@@ -8,7 +8,7 @@ file(GLOB HELISIM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 list(REMOVE_ITEM HELISIM_TOOL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/plot.cpp)
 add_library(helisim_cli STATIC ${HELISIM_TOOL_SOURCES})
 target_include_directories(helisim_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(helisim_cli PUBLIC helisim_sim helisim_fdi_io helisim_plot CLI11::CLI11)
+target_link_libraries(helisim_cli PUBLIC helisim_campaign helisim_logs helisim_sim helisim_fdi_io helisim_plot CLI11::CLI11)
 target_compile_options(helisim_cli PRIVATE ${HELISIM_WARNINGS})
 target_compile_definitions(helisim_cli PUBLIC HELISIM_VERSION="${PROJECT_VERSION}")
 # where `helisim import` finds its shipped maps without --maps-dir or HELISIM_MAPS_DIR

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/campaign_runner.h"
+#include "campaign/runner.h"
 #include "tools/plot.h"
 
 namespace helisim::tools {
 
-std::vector<std::string> WriteCampaignPlots(const sim::Campaign& c, const sim::CampaignReport& rep,
+std::vector<std::string> WriteCampaignPlots(const campaign::Campaign& c, const campaign::CampaignReport& rep,
                                             const std::string& dir) {
   std::vector<std::string> out;
   std::vector<std::string> cases;
@@ -21,7 +21,7 @@ std::vector<std::string> WriteCampaignPlots(const sim::Campaign& c, const sim::C
   const int bins = c.outputs.histogram_bins;
 
   for (const auto& m : c.methods) {
-    const std::string tag = sim::MethodFileName(m.name);
+    const std::string tag = campaign::MethodFileName(m.name);
     // detection probability against magnitude, a panel per fault type with magnitudes
     {
       plot::Figure fig;
@@ -76,7 +76,7 @@ std::vector<std::string> WriteCampaignPlots(const sim::Campaign& c, const sim::C
           if (f.method == a.method && f.channel == a.channel) neg = f.peaks;
         plot::Series s;
         s.label = a.channel;
-        for (const auto& pt : sim::RocCurve(a.peaks, neg)) {
+        for (const auto& pt : campaign::RocCurve(a.peaks, neg)) {
           s.x.push_back(pt.fpr);
           s.y.push_back(pt.tpr);
         }
@@ -85,7 +85,7 @@ std::vector<std::string> WriteCampaignPlots(const sim::Campaign& c, const sim::C
           plot::Series h;
           h.label = a.channel;
           h.style = plot::Style::kStep;
-          const auto counts = sim::Histogram(a.times, tmax, bins);
+          const auto counts = campaign::Histogram(a.times, tmax, bins);
           for (int b = 0; b < bins; ++b) {
             h.x.push_back(tmax * b / bins);
             h.y.push_back(static_cast<double>(counts[static_cast<size_t>(b)]));

@@ -6,14 +6,14 @@
 #include <string>
 #include <vector>
 
-#include "sim/campaign.h"
-#include "sim/campaign_report.h"
+#include "campaign/campaign.h"
+#include "campaign/report.h"
 
 namespace helisim::tools {
 
 /// Writes detection_probability_<method>.png, roc_<method>.png, detection_times_<method>.png and
 /// false_alarm_rate_<method>.png into `dir` (those that have data); returns their paths.
-std::vector<std::string> WriteCampaignPlots(const sim::Campaign& campaign, const sim::CampaignReport& report,
+std::vector<std::string> WriteCampaignPlots(const campaign::Campaign& campaign, const campaign::CampaignReport& report,
                                             const std::string& dir);
 
 }  // namespace helisim::tools

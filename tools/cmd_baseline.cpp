@@ -1,5 +1,5 @@
 // `helisim baseline`: the Kalman-filter baseline bank of the seed paper's Table 5, from the simulator's
-// own linearization at the scenario's hover trim (sim/kalman_baseline.h).
+// own linearization at the scenario's hover trim (campaign/kalman_baseline.h).
 
 #include <cmath>
 #include <cstdio>
@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "fdi/io/log_table.h"
+#include "logs/log_table.h"
 #include "fdi/io/model_io.h"
-#include "sim/kalman_baseline.h"
+#include "campaign/kalman_baseline.h"
 #include "sim/scenario.h"
 #include "tools/commands.h"
 
@@ -26,11 +26,11 @@ struct BaselineArgs {
 
 int RunBaseline(const BaselineArgs& a) {
   const sim::Scenario s = sim::LoadScenario(a.scenario);
-  const std::vector<std::string> outputs = fdi::SplitNames(a.outputs);
-  const fdi::Bank bank = sim::KalmanBaselineBank(s, outputs, a.error, a.error_seed);
+  const std::vector<std::string> outputs = logs::SplitNames(a.outputs);
+  const fdi::Bank bank = campaign::KalmanBaselineBank(s, outputs, a.error, a.error_seed);
   fdi::WriteBankFile(bank, a.out);
   std::printf("%s: %zu model(s), method %s\n", a.out.c_str(), bank.models.size(),
-              sim::KalmanBaselineMethodName(a.error).c_str());
+              campaign::KalmanBaselineMethodName(a.error).c_str());
   for (const auto& m : bank.models) {
     std::printf("  %-8s dt %.3g s, order %d, predicted innovation std %.4g\n", m.outputs[0].c_str(), m.dt, m.order,
                 m.innovation_covariance.size() ? std::sqrt(m.innovation_covariance(0, 0)) * m.output_scale[0] : 0.0);

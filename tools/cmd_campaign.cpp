@@ -9,15 +9,16 @@
 #include <filesystem>
 #include <memory>
 
-#include "sim/campaign.h"
-#include "sim/campaign_export.h"
-#include "sim/campaign_mpi.h"
-#include "sim/campaign_report.h"
-#include "sim/campaign_runner.h"
+#include "campaign/campaign.h"
+#include "campaign/export.h"
+#include "campaign/mpi.h"
+#include "campaign/report.h"
+#include "campaign/runner.h"
 #include "sim/errors.h"
 #include "sim/run.h"
 #include "sim/summary.h"
 #include "tools/campaign_plots.h"
+#include "common/file.h"
 #include "tools/commands.h"
 #include "tools/run_plots.h"
 
@@ -55,7 +56,7 @@ std::string Duration(double s) {
 class Progress {
  public:
   explicit Progress(bool quiet) : tty_(isatty(fileno(stderr)) != 0), quiet_(quiet) {}
-  void operator()(const sim::CampaignProgress& p) {
+  void operator()(const campaign::CampaignProgress& p) {
     if (quiet_) return;
     const auto now = std::chrono::steady_clock::now();
     if (p.stage != "runs") {
@@ -122,29 +123,29 @@ void PrepareDir(const std::string& dir) {
 std::string ThresholdsYaml(const std::vector<fdi::ChannelThreshold>& t) {
   std::string s = "# calibrated thresholds of the campaign run (channel: threshold, mean, stddev)\n";
   for (const auto& c : t)
-    s += c.channel + ": {threshold: " + sim::FormatDouble(c.threshold) + ", mean: " + sim::FormatDouble(c.mean) +
-         ", stddev: " + sim::FormatDouble(c.stddev) + "}\n";
+    s += c.channel + ": {threshold: " + common::FormatDouble(c.threshold) + ", mean: " + common::FormatDouble(c.mean) +
+         ", stddev: " + common::FormatDouble(c.stddev) + "}\n";
   return s;
 }
 
-int DoReplay(const CampaignArgs& a, const sim::Campaign& c) {
-  const sim::RunPlan plan = sim::PlanRun(c, a.replay);
+int DoReplay(const CampaignArgs& a, const campaign::Campaign& c) {
+  const campaign::RunPlan plan = campaign::PlanRun(c, a.replay);
   std::vector<fdi::ChannelThreshold> thresholds;
   if (c.calibration.enabled) {
     if (!a.from.empty()) {
-      thresholds = sim::ReadCalibratedThresholds(c, plan.method, a.from);
+      thresholds = campaign::ReadCalibratedThresholds(c, plan.method, a.from);
     } else {
       std::fprintf(stderr, "campaign: calibrating again (%ld runs per method; --from DIR reads a campaign's)\n",
                    c.calibration.runs);
-      thresholds = sim::CalibrateInMemory(c, a.jobs)[static_cast<size_t>(plan.method)];
+      thresholds = campaign::CalibrateInMemory(c, a.jobs)[static_cast<size_t>(plan.method)];
     }
   }
   PrepareDir(a.out);
-  sim::RunContext ctx;
+  campaign::RunContext ctx;
   ctx.thresholds = c.calibration.enabled ? &thresholds : nullptr;
-  const sim::Scenario sc = sim::PrepareCampaignScenario(c, plan, ctx);
-  sim::WriteFileAtomic(a.out + "/scenario.resolved.yaml", sc.resolved_yaml);
-  if (c.calibration.enabled) sim::WriteFileAtomic(a.out + "/thresholds.yaml", ThresholdsYaml(thresholds));
+  const sim::Scenario sc = campaign::PrepareCampaignScenario(c, plan, ctx);
+  common::WriteFileAtomic(a.out + "/scenario.resolved.yaml", sc.resolved_yaml);
+  if (c.calibration.enabled) common::WriteFileAtomic(a.out + "/thresholds.yaml", ThresholdsYaml(thresholds));
   auto csv = std::make_unique<sim::CsvLogWriter>(a.out + "/log.csv");
   sim::MemoryLog memory;
   sim::TeeLog tee;
@@ -158,9 +159,9 @@ int DoReplay(const CampaignArgs& a, const sim::Campaign& c) {
               c.cells[static_cast<size_t>(plan.cell)].CaseName().c_str(), static_cast<unsigned long long>(plan.seed));
   const sim::RunResult r = sim::Run(sc, opt);
   csv.reset();
-  sim::WriteFileAtomic(a.out + "/summary.json", sim::SummaryJson(sc, r, HELISIM_VERSION));
-  sim::WriteFileAtomic(a.out + "/events.csv", sim::EventsCsv(r));
-  sim::WriteFileAtomic(a.out + "/row.csv", sim::RunsCsvHeader(c) + sim::FormatRunRow(sim::RecordOf(c, plan, r)));
+  common::WriteFileAtomic(a.out + "/summary.json", sim::SummaryJson(sc, r, HELISIM_VERSION));
+  common::WriteFileAtomic(a.out + "/events.csv", sim::EventsCsv(r));
+  common::WriteFileAtomic(a.out + "/row.csv", campaign::RunsCsvHeader(c) + campaign::FormatRunRow(campaign::RecordOf(c, plan, r)));
   if (!a.no_plots) WriteRunPlots(sc, memory, a.out);
   std::printf("status: %s (%s); outputs in %s/ (row.csv is the run's runs.csv row)\n", sim::RunStatusName(r.status).c_str(),
               r.status_reason.c_str(), a.out.c_str());
@@ -168,19 +169,19 @@ int DoReplay(const CampaignArgs& a, const sim::Campaign& c) {
 }
 
 int DoCampaign(const CampaignArgs& a) {
-  const bool mpi = sim::LaunchedByMpirun();
+  const bool mpi = campaign::LaunchedByMpirun();
   const char* env_rank = std::getenv("OMPI_COMM_WORLD_RANK");
   const bool lead = !env_rank || std::string(env_rank) == "0";
   // every rank validates the file before MPI starts (a bad file ends every rank the same way)
-  sim::Campaign c;
+  campaign::Campaign c;
   try {
-    c = sim::LoadCampaign(a.file);
+    c = campaign::LoadCampaign(a.file);
   } catch (...) {
     if (!lead) std::exit(2);  // rank 0 reports it
     throw;
   }
   if (a.replay >= 0) return DoReplay(a, c);
-  std::unique_ptr<sim::CampaignComm> comm = mpi ? sim::StartMpiIfLaunched(nullptr, nullptr) : nullptr;
+  std::unique_ptr<campaign::CampaignComm> comm = mpi ? campaign::StartMpiIfLaunched(nullptr, nullptr) : nullptr;
   const int rank = comm ? comm->rank() : 0;
   const int size = comm ? comm->size() : 1;
 
@@ -192,7 +193,7 @@ int DoCampaign(const CampaignArgs& a) {
     std::fprintf(stderr, "campaign %s: %ld runs (%zu methods x %ld), %ld calibration runs per method, %d jobs x %d ranks\n",
                  c.name.c_str(), c.total_runs(), c.methods.size(), c.runs_per_method(),
                  c.calibration.enabled ? c.calibration.runs : 0L, a.jobs, size);
-  sim::CampaignRunOptions opt;
+  campaign::CampaignRunOptions opt;
   opt.out_dir = a.out;
   opt.jobs = a.jobs;
   opt.resume = a.resume;
@@ -200,14 +201,14 @@ int DoCampaign(const CampaignArgs& a) {
   opt.stop = &g_stop;
   opt.comm = comm.get();
   opt.max_runs = a.stop_after;
-  opt.progress = [&progress](const sim::CampaignProgress& p) { progress(p); };
-  sim::CampaignRunSummary s;
+  opt.progress = [&progress](const campaign::CampaignProgress& p) { progress(p); };
+  campaign::CampaignRunSummary s;
   try {
-    s = sim::RunCampaign(c, opt);
+    s = campaign::RunCampaign(c, opt);
   } catch (const std::exception& e) {
     if (comm && size > 1) {
       std::fprintf(stderr, "helisim: error on rank %d: %s\n", rank, e.what());
-      sim::AbortMpi(2);
+      campaign::AbortMpi(2);
     }
     throw;
   }
@@ -221,26 +222,26 @@ int DoCampaign(const CampaignArgs& a) {
                  s.total, s.interrupted ? " (interrupted)" : "", a.file.c_str(), a.out.c_str());
     return s.interrupted ? 130 : 0;
   }
-  const sim::CampaignReport rep = sim::BuildCampaignReport(c, a.out, s.thresholds);
-  sim::WriteCampaignTables(c, rep, a.out);
+  const campaign::CampaignReport rep = campaign::BuildCampaignReport(c, a.out, s.thresholds);
+  campaign::WriteCampaignTables(c, rep, a.out);
   std::vector<std::string> plots;
   if (c.outputs.plots && !a.no_plots) plots = WriteCampaignPlots(c, rep, a.out);
   std::string extra = "  \"session\": {\"flown\": " + std::to_string(s.done - s.resumed) +
-                      ", \"resumed\": " + std::to_string(s.resumed) + ", \"wall_s\": " + sim::FormatDouble(s.wall_s) +
+                      ", \"resumed\": " + std::to_string(s.resumed) + ", \"wall_s\": " + common::FormatDouble(s.wall_s) +
                       ", \"jobs\": " + std::to_string(a.jobs) + ", \"ranks\": " + std::to_string(size) + "}";
   if (!s.calibration.empty()) {
     extra += ",\n  \"calibration\": {";
     for (size_t m = 0; m < s.calibration.size(); ++m) {
       const auto& cr = s.calibration[m];
-      extra += std::string(m ? ", " : "") + sim::JsonString(c.methods[m].name) + ": {\"hours\": " +
-               sim::FormatDouble(cr.hours) + ", \"runs\": " + std::to_string(cr.runs) + ", \"false_alarms_per_hour\": " +
-               sim::FormatDouble(cr.options.false_alarms_per_hour) + ", \"margin\": " +
-               sim::FormatDouble(cr.options.margin) + ", \"channels\": [";
+      extra += std::string(m ? ", " : "") + common::JsonString(c.methods[m].name) + ": {\"hours\": " +
+               common::FormatDouble(cr.hours) + ", \"runs\": " + std::to_string(cr.runs) + ", \"false_alarms_per_hour\": " +
+               common::FormatDouble(cr.options.false_alarms_per_hour) + ", \"margin\": " +
+               common::FormatDouble(cr.options.margin) + ", \"channels\": [";
       for (size_t k = 0; k < cr.channels.size(); ++k) {
         const auto& ch = cr.channels[k];
-        extra += std::string(k ? ", " : "") + "{\"channel\": " + sim::JsonString(ch.channel) + ", \"threshold\": " +
-                 sim::FormatDouble(ch.threshold) + ", \"level\": " + sim::FormatDouble(ch.level) + ", \"method\": " +
-                 sim::JsonString(ch.method) + ", \"expected_per_hour\": " + sim::FormatDouble(ch.expected_per_hour) + "}";
+        extra += std::string(k ? ", " : "") + "{\"channel\": " + common::JsonString(ch.channel) + ", \"threshold\": " +
+                 common::FormatDouble(ch.threshold) + ", \"level\": " + common::FormatDouble(ch.level) + ", \"method\": " +
+                 common::JsonString(ch.method) + ", \"expected_per_hour\": " + common::FormatDouble(ch.expected_per_hour) + "}";
       }
       extra += "]}";
     }
@@ -248,10 +249,10 @@ int DoCampaign(const CampaignArgs& a) {
   }
   std::string h5;
   if (!a.training.empty()) {
-    h5 = sim::BuildTrainingHdf5(c, a.out, a.training);
-    extra += ",\n  \"training\": " + sim::JsonString(h5);
+    h5 = campaign::BuildTrainingHdf5(c, a.out, a.training);
+    extra += ",\n  \"training\": " + common::JsonString(h5);
   }
-  sim::WriteCampaignSummary(c, rep, extra, a.out);
+  campaign::WriteCampaignSummary(c, rep, extra, a.out);
   std::string status;
   for (const auto& [k, v] : rep.status_counts) status += (status.empty() ? "" : ", ") + k + " " + std::to_string(v);
   std::printf("campaign %s: %ld runs (%s); %ld flown now in %.1f s wall (%.1f runs/s)\n", c.name.c_str(), rep.runs,

@@ -8,19 +8,21 @@
 #include <optional>
 #include <sstream>
 
+#include "common/file.h"
+#include "common/format.h"
 #include "fdi/calibrate.h"
 #include "fdi/errors.h"
-#include "fdi/io/log_table.h"
+#include "logs/log_table.h"
 #include "fdi/io/model_io.h"
 #include "fdi/io/threshold_io.h"
 #include "sim/errors.h"
 #include "sim/fdi_config.h"
 #include "sim/fdi_outcome.h"
-#include "sim/fdi_replay.h"
+#include "campaign/replay.h"
 #include "sim/log.h"
 #include "sim/scenario.h"
 #include "sim/summary.h"
-#include "sim/yaml_doc.h"
+#include "common/yaml.h"
 #include "tools/cli_util.h"
 #include "tools/commands.h"
 #include "tools/fdi_plots.h"
@@ -57,13 +59,13 @@ fdi::MonitorConfig ConfigOf(const std::string& config_file, const std::string& t
   return c;
 }
 
-double LogDt(const fdi::LogTable& log, std::optional<double> from, std::optional<double> to) {
+double LogDt(const logs::LogTable& log, std::optional<double> from, std::optional<double> to) {
   return log.CheckUniformTime(log.SelectTime(from, to));
 }
 
 int DoFdi(const FdiArgs& a) {
   const fdi::Bank bank = fdi::ReadModelOrBankFile(a.bank);
-  const fdi::LogTable log = fdi::LogTable::ReadCsv(a.log);
+  const logs::LogTable log = logs::LogTable::ReadCsv(a.log);
   const std::optional<double> from = a.has_from ? std::optional<double>(a.from) : std::nullopt;
   const std::optional<double> to = a.has_to ? std::optional<double>(a.to) : std::nullopt;
   const double dt = LogDt(log, from, to);
@@ -71,9 +73,9 @@ int DoFdi(const FdiArgs& a) {
   const fdi::MonitorConfig config = ConfigOf(a.config, a.thresholds, bank, dt, &explicit_detector);
   if (config.thresholds.empty())
     throw sim::UsageError("no thresholds: pass --thresholds THR.yaml (from helisim calibrate) or give thresholds in --config");
-  sim::LogFdiOptions opt;
+  campaign::LogFdiOptions opt;
   if (!a.inject.empty()) {
-    const fdi::RowRange rows = log.SelectTime(from, to);
+    const logs::RowRange rows = log.SelectTime(from, to);
     const double t_end = log.Columns({"t"}, rows)(0, rows.size() - 1) + dt;
     opt.inject = sim::LoadFaultsFile(a.inject, t_end);
   }
@@ -90,26 +92,26 @@ int DoFdi(const FdiArgs& a) {
   opt.log = &tee;
   std::printf("helisim fdi: bank %s (%zu models) on %s\n", a.bank.c_str(), bank.models.size(), a.log.c_str());
   std::fflush(stdout);
-  const sim::LogFdiResult r = sim::RunFdiOnLog(log, bank, config, opt);
+  const campaign::LogFdiResult r = campaign::RunFdiOnLog(log, bank, config, opt);
   csv.reset();
 
   sim::RunResult as_run;  // the events file has the run's format
   as_run.events = r.events;
-  sim::WriteFileAtomic(a.out + "/events.csv", sim::EventsCsv(as_run));
+  common::WriteFileAtomic(a.out + "/events.csv", sim::EventsCsv(as_run));
   std::ostringstream o;
-  auto num = [](double v) { return std::isfinite(v) ? sim::FormatDouble(v) : std::string("null"); };
-  o << "{\n  \"format_version\": 1,\n  \"helisim_version\": " << sim::JsonString(HELISIM_VERSION) << ",\n"
-    << "  \"bank\": " << sim::JsonString(a.bank) << ",\n  \"log\": " << sim::JsonString(a.log) << ",\n"
-    << "  \"thresholds\": " << sim::JsonString(a.thresholds) << ",\n  \"config\": " << sim::JsonString(a.config) << ",\n"
-    << "  \"inject\": " << sim::JsonString(a.inject) << ",\n  \"seed\": " << a.seed << ",\n"
+  auto num = [](double v) { return std::isfinite(v) ? common::FormatDouble(v) : std::string("null"); };
+  o << "{\n  \"format_version\": 1,\n  \"helisim_version\": " << common::JsonString(HELISIM_VERSION) << ",\n"
+    << "  \"bank\": " << common::JsonString(a.bank) << ",\n  \"log\": " << common::JsonString(a.log) << ",\n"
+    << "  \"thresholds\": " << common::JsonString(a.thresholds) << ",\n  \"config\": " << common::JsonString(a.config) << ",\n"
+    << "  \"inject\": " << common::JsonString(a.inject) << ",\n  \"seed\": " << a.seed << ",\n"
     << "  \"samples\": " << r.samples << ",\n  \"t_first_s\": " << num(r.t_first) << ",\n  \"t_last_s\": " << num(r.t_last)
     << ",\n  \"dt_s\": " << num(r.dt) << ",\n"
-    << "  \"structure\": " << sim::JsonString(fdi::BankStructureName(config.structure)) << ",\n"
-    << "  \"detector\": " << sim::JsonString(fdi::DetectorTypeName(config.detector.type)) << ",\n"
-    << "  \"envelope_source\": " << sim::JsonString(r.envelope_source) << ",\n"
+    << "  \"structure\": " << common::JsonString(fdi::BankStructureName(config.structure)) << ",\n"
+    << "  \"detector\": " << common::JsonString(fdi::DetectorTypeName(config.detector.type)) << ",\n"
+    << "  \"envelope_source\": " << common::JsonString(r.envelope_source) << ",\n"
     << "  \"monitor_wall_s\": " << num(r.wall_s) << ",\n"
     << sim::FdiOutcomeJson(r.faults, r.false_alarms) << "\n}\n";
-  sim::WriteFileAtomic(a.out + "/summary.json", o.str());
+  common::WriteFileAtomic(a.out + "/summary.json", o.str());
   std::vector<std::string> plots;
   if (!a.no_plots)
     plots = WriteFdiPlots(memory, r.residual_channels, config.thresholds, r.faults, r.false_alarms, a.out,
@@ -132,14 +134,14 @@ int DoCalibrate(const CalibrateArgs& a) {
   const fdi::Bank bank = fdi::ReadModelOrBankFile(a.bank);
   const std::optional<double> from = a.has_from ? std::optional<double>(a.from) : std::nullopt;
   const std::optional<double> to = a.has_to ? std::optional<double>(a.to) : std::nullopt;
-  std::vector<fdi::LogTable> logs;
-  for (const auto& p : a.logs) logs.push_back(fdi::LogTable::ReadCsv(p));
+  std::vector<logs::LogTable> logs;
+  for (const auto& p : a.logs) logs.push_back(logs::LogTable::ReadCsv(p));
   const double dt = LogDt(logs.front(), from, to);
   for (size_t i = 1; i < logs.size(); ++i) {
     const double d = LogDt(logs[i], from, to);
     if (std::abs(d - dt) > 1e-6 * dt)
-      throw fdi::InputError(a.logs[i] + ": sample period " + sim::FormatDouble(d) + " s differs from " + a.logs[0] + " (" +
-                            sim::FormatDouble(dt) + " s)");
+      throw fdi::InputError(a.logs[i] + ": sample period " + common::FormatDouble(d) + " s differs from " + a.logs[0] + " (" +
+                            common::FormatDouble(dt) + " s)");
   }
   bool explicit_detector = false;
   fdi::MonitorConfig config = ConfigOf(a.config, "", bank, dt, &explicit_detector);
@@ -147,11 +149,11 @@ int DoCalibrate(const CalibrateArgs& a) {
 
   auto pass = [&](fdi::ThresholdCalibrator* cal) {
     for (const auto& log : logs) {
-      sim::LogFdiOptions opt;
+      campaign::LogFdiOptions opt;
       opt.from_s = from;
       opt.to_s = to;
       opt.calibrator = cal;
-      sim::RunFdiOnLog(log, bank, config, opt);
+      campaign::RunFdiOnLog(log, bank, config, opt);
     }
   };
   const std::vector<std::string> channels = fdi::ResidualChannels(bank, config);

@@ -13,10 +13,13 @@
 #include <optional>
 #include <sstream>
 
+#include "common/file.h"
+#include "common/format.h"
 #include "fdi/errors.h"
 #include "fdi/arx.h"
 #include "fdi/identify.h"
-#include "fdi/io/log_table.h"
+#include "logs/errors.h"
+#include "logs/log_table.h"
 #include "fdi/io/model_io.h"
 #include "tools/commands.h"
 #include "tools/plot.h"
@@ -59,7 +62,7 @@ std::vector<int> ParseDecimation(const std::string& spec, const std::vector<std:
     std::fill(d.begin(), d.end(), number(spec));
     return d;
   }
-  for (const std::string& item : fdi::SplitNames(spec)) {
+  for (const std::string& item : logs::SplitNames(spec)) {
     const auto colon = item.find(':');
     if (colon == std::string::npos) throw fdi::OptionError("--decimate: '" + item + "' is not name:N");
     const std::string name = item.substr(0, colon);
@@ -104,7 +107,7 @@ struct LoadedLog {
 
 LoadedLog LoadLog(const std::string& path, const std::vector<std::string>& inputs,
                   const std::vector<std::string>& outputs, std::optional<double> from, std::optional<double> to) {
-  const fdi::LogTable table = fdi::LogTable::ReadCsv(path);
+  const logs::LogTable table = logs::LogTable::ReadCsv(path);
   // name every missing column at once, with the available ones as a hint
   std::string missing;
   for (const auto* list : {&inputs, &outputs})
@@ -113,9 +116,9 @@ LoadedLog LoadLog(const std::string& path, const std::vector<std::string>& input
   if (!missing.empty()) {
     std::string avail;
     for (const auto& n : table.names()) avail += (avail.empty() ? "" : ", ") + n;
-    throw fdi::MissingColumnError(path + ": no column " + missing + "; available columns: " + avail);
+    throw logs::MissingColumnError(path + ": no column " + missing + "; available columns: " + avail);
   }
-  const fdi::RowRange range = table.SelectTime(from, to);
+  const logs::RowRange range = table.SelectTime(from, to);
   LoadedLog l;
   l.dt = table.CheckUniformTime(range);
   l.data.u = table.Columns(inputs, range);
@@ -196,8 +199,8 @@ void PrintFitTable(std::ostream& os, const std::vector<const fdi::StateSpaceMode
 }
 
 int RunIdentify(const IdentifyArgs& a) {
-  const std::vector<std::string> inputs = fdi::SplitNames(a.inputs);
-  const std::vector<std::string> outputs = fdi::SplitNames(a.outputs);
+  const std::vector<std::string> inputs = logs::SplitNames(a.inputs);
+  const std::vector<std::string> outputs = logs::SplitNames(a.outputs);
   fdi::IdentifyOptions opt;
   opt.okid.markov_parameters = a.markov;
   if (a.order == "auto") {
@@ -352,20 +355,7 @@ int RunIdentify(const IdentifyArgs& a) {
   return 0;
 }
 
-std::string JsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else o += c;
-  }
-  return o + "\"";
-}
-
-std::string JsonNumber(double v) { return std::isfinite(v) ? fdi::FormatDouble(v) : "null"; }
+std::string JsonNumber(double v) { return common::FormatJsonNumber(v); }
 
 int RunValidate(const ValidateArgs& a) {
   const fdi::Bank bank = fdi::ReadModelOrBankFile(a.model);
@@ -377,7 +367,7 @@ int RunValidate(const ValidateArgs& a) {
   os << "  output                 one-step   10-step   50-step  (VAF %)   whiteness: inside +-1.96/sqrt(N)  "
         "Ljung-Box Q / chi2_95(L)\n";
   std::ostringstream js;
-  js << "{\n  \"model\": " << JsonString(a.model) << ",\n  \"log\": " << JsonString(a.log) << ",\n  \"outputs\": [";
+  js << "{\n  \"model\": " << common::JsonString(a.model) << ",\n  \"log\": " << common::JsonString(a.log) << ",\n  \"outputs\": [";
   bool first_json = true;
   bool all_white = true;
   for (std::size_t k = 0; k < bank.models.size(); ++k) {
@@ -405,7 +395,7 @@ int RunValidate(const ValidateArgs& a) {
          << std::setw(3) << 100.0 * wr.fraction_inside << "% of " << wr.lags << " lags    " << std::setprecision(1)
          << wr.ljung_box_q << " / " << wr.chi2_95 << (wr.white ? "  white" : "  NOT white") << "\n"
          << std::defaultfloat << std::setprecision(6);
-      js << (first_json ? "\n" : ",\n") << "    {\"name\": " << JsonString(m.outputs[i]) << ", \"model\": " << k
+      js << (first_json ? "\n" : ",\n") << "    {\"name\": " << common::JsonString(m.outputs[i]) << ", \"model\": " << k
          << ", \"one_step_vaf\": " << JsonNumber(fit[i].one_step_vaf) << ", \"k10_vaf\": " << JsonNumber(fit[i].k10_vaf)
          << ", \"k50_vaf\": " << JsonNumber(fit[i].k50_vaf) << ", \"whiteness\": {\"lags\": " << wr.lags
          << ", \"samples\": " << wr.samples << ", \"bound\": " << JsonNumber(wr.bound)

@@ -14,8 +14,8 @@
 #include <sstream>
 
 #include "fdi/errors.h"
-#include "fdi/io/log_import.h"
-#include "fdi/io/ulog.h"
+#include "logs/log_import.h"
+#include "logs/ulog.h"
 #include "sim/errors.h"
 #include "tools/commands.h"
 
@@ -48,22 +48,22 @@ std::string Fixed(double v, int prec) {
   return o.str();
 }
 
-std::string Segments(const std::vector<fdi::Segment>& s) {
+std::string Segments(const std::vector<logs::Segment>& s) {
   if (s.empty()) return "none found";
   std::string o;
   for (const auto& g : s) o += (o.empty() ? "" : ", ") + Fixed(g.from_s, 2) + " .. " + Fixed(g.to_s, 2) + " s";
   return o;
 }
 
-void PrintSkipped(std::ostream& os, const fdi::ulog::ReadSummary& s, bool csv) {
+void PrintSkipped(std::ostream& os, const logs::ulog::ReadSummary& s, bool csv) {
   os << "skipped regions: " << (s.skipped.empty() ? "none" : std::to_string(s.skipped.size())) << "\n";
   for (const auto& r : s.skipped)
     os << "  " << (csv ? "line " : "offset ") << r.offset << ", " << r.bytes << " bytes: " << r.reason << "\n";
 }
 
-int RunList(const ImportArgs& a, const std::vector<fdi::LogMap>& maps) {
+int RunList(const ImportArgs& a, const std::vector<logs::LogMap>& maps) {
   const bool csv = fs::is_directory(a.log);
-  const fdi::ulog::ULogContents c = fdi::ReadLog(a.log, maps);
+  const logs::ulog::ULogContents c = logs::ReadLog(a.log, maps);
   const auto& h = c.summary.header;
   const double t0 = static_cast<double>(h.start_time_us);
   std::ostream& os = std::cout;
@@ -128,39 +128,39 @@ int RunList(const ImportArgs& a, const std::vector<fdi::LogMap>& maps) {
     os << "dropouts: " << c.summary.dropouts << " (" << c.summary.dropout_ms << " ms in total)\n";
   }
   PrintSkipped(os, c.summary, csv);
-  const fdi::LogMap* m = nullptr;
+  const logs::LogMap* m = nullptr;
   try {
-    m = &fdi::SelectMap(maps, c, csv);
+    m = &logs::SelectMap(maps, c, csv);
     os << "map: " << m->name << " (" << m->origin << ")\n";
   } catch (const fdi::InputError& e) {
     os << "map: none fits (" << e.what() << ")\n";
   }
   if (m) {
     std::string method;
-    const auto seg = fdi::DetectAirborne(c, m->airborne, &method);
+    const auto seg = logs::DetectAirborne(c, m->airborne, &method);
     os << "airborne segments (t_log, " << method << "): " << Segments(seg) << "\n";
   }
   return 0;
 }
 
 int RunImport(const ImportArgs& a) {
-  std::vector<fdi::LogMap> maps;
-  if (!a.map.empty()) maps.push_back(fdi::ReadLogMap(a.map));
-  else maps = fdi::ReadLogMapDir(MapsDir(a));
+  std::vector<logs::LogMap> maps;
+  if (!a.map.empty()) maps.push_back(logs::ReadLogMap(a.map));
+  else maps = logs::ReadLogMapDir(MapsDir(a));
   if (a.list) return RunList(a, maps);
   if (a.out.empty()) throw fdi::OptionError("import: --out CSV is required (or --list)");
   const bool csv = fs::is_directory(a.log);
-  const fdi::ulog::ULogContents c = fdi::ReadLog(a.log, maps);
-  const fdi::LogMap& m = a.map.empty() ? fdi::SelectMap(maps, c, csv) : maps.front();
-  fdi::ImportOptions o;
+  const logs::ulog::ULogContents c = logs::ReadLog(a.log, maps);
+  const logs::LogMap& m = a.map.empty() ? logs::SelectMap(maps, c, csv) : maps.front();
+  logs::ImportOptions o;
   if (a.has_rate) o.rate_hz = a.rate;
   if (a.has_from) o.from_s = a.from;
   if (a.has_to) o.to_s = a.to;
-  const fdi::ImportedLog r = fdi::Resample(c, m, o);
+  const logs::ImportedLog r = logs::Resample(c, m, o);
   {
     std::ofstream f(a.out, std::ios::binary);
     if (!f) throw sim::OutputError("cannot write " + a.out);
-    fdi::WriteImportCsv(r, f);
+    logs::WriteImportCsv(r, f);
     f.flush();
     if (!f) throw sim::OutputError("error while writing " + a.out);
   }

@@ -7,6 +7,8 @@
 #include <iostream>
 #include <memory>
 
+#include "common/file.h"
+#include "common/format.h"
 #include "dynamics/vehicle.h"
 #include "sim/errors.h"
 #include "sim/run.h"
@@ -45,7 +47,7 @@ sim::ScenarioOverrides OverridesOf(const RunArgs& a) {
 int DoRun(const RunArgs& a) {
   const sim::Scenario sc = sim::LoadScenario(a.scenario, OverridesOf(a));
   PrepareOutDir(a.out, a.force);
-  sim::WriteFileAtomic(a.out + "/scenario.resolved.yaml", sc.resolved_yaml);
+  common::WriteFileAtomic(a.out + "/scenario.resolved.yaml", sc.resolved_yaml);
 
   std::unique_ptr<sim::CsvLogWriter> csv;
   sim::MemoryLog memory;
@@ -68,8 +70,8 @@ int DoRun(const RunArgs& a) {
   std::signal(SIGINT, previous);
   csv.reset();  // flush and close log.csv before the summary says it is complete
 
-  sim::WriteFileAtomic(a.out + "/summary.json", sim::SummaryJson(sc, r, HELISIM_VERSION));
-  sim::WriteFileAtomic(a.out + "/events.csv", sim::EventsCsv(r));
+  common::WriteFileAtomic(a.out + "/summary.json", sim::SummaryJson(sc, r, HELISIM_VERSION));
+  common::WriteFileAtomic(a.out + "/events.csv", sim::EventsCsv(r));
   std::vector<std::string> plots;
   if (!a.no_plots) plots = WriteRunPlots(sc, memory, a.out);
   if (!a.no_plots && r.fdi) {

@@ -1,5 +1,5 @@
 #include "fdi/io/model_io.h"
-#include "fdi/io/strict_yaml.h"
+#include "common/strict_yaml.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -20,7 +20,7 @@ namespace {
 
 void EmitVector(YAML::Emitter& out, const Eigen::VectorXd& v) {
   out << YAML::Flow << YAML::BeginSeq;
-  for (Eigen::Index i = 0; i < v.size(); ++i) out << FormatDouble(v(i));
+  for (Eigen::Index i = 0; i < v.size(); ++i) out << common::FormatDouble(v(i));
   out << YAML::EndSeq;
 }
 
@@ -28,7 +28,7 @@ void EmitMatrix(YAML::Emitter& out, const Eigen::MatrixXd& M) {
   out << YAML::Block << YAML::BeginSeq;
   for (Eigen::Index i = 0; i < M.rows(); ++i) {
     out << YAML::Flow << YAML::BeginSeq;
-    for (Eigen::Index j = 0; j < M.cols(); ++j) out << FormatDouble(M(i, j));
+    for (Eigen::Index j = 0; j < M.cols(); ++j) out << common::FormatDouble(M(i, j));
     out << YAML::EndSeq;
   }
   out << YAML::EndSeq;
@@ -43,7 +43,7 @@ void EmitNames(YAML::Emitter& out, const std::vector<std::string>& names) {
 void EmitModel(YAML::Emitter& out, const StateSpaceModel& m) {
   out << YAML::BeginMap;
   out << YAML::Key << "format_version" << YAML::Value << m.format_version;
-  out << YAML::Key << "dt" << YAML::Value << FormatDouble(m.dt);
+  out << YAML::Key << "dt" << YAML::Value << common::FormatDouble(m.dt);
   out << YAML::Key << "inputs" << YAML::Value;
   EmitNames(out, m.inputs);
   out << YAML::Key << "outputs" << YAML::Value;
@@ -77,9 +77,9 @@ void EmitModel(YAML::Emitter& out, const StateSpaceModel& m) {
     out << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "output" << YAML::Value << YAML::DoubleQuoted
         << (i < m.outputs.size() ? m.outputs[i] : std::string());
-    out << YAML::Key << "one_step_vaf" << YAML::Value << FormatDouble(m.fit[i].one_step_vaf);
-    out << YAML::Key << "k10_vaf" << YAML::Value << FormatDouble(m.fit[i].k10_vaf);
-    out << YAML::Key << "k50_vaf" << YAML::Value << FormatDouble(m.fit[i].k50_vaf);
+    out << YAML::Key << "one_step_vaf" << YAML::Value << common::FormatDouble(m.fit[i].one_step_vaf);
+    out << YAML::Key << "k10_vaf" << YAML::Value << common::FormatDouble(m.fit[i].k10_vaf);
+    out << YAML::Key << "k50_vaf" << YAML::Value << common::FormatDouble(m.fit[i].k50_vaf);
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
@@ -87,24 +87,24 @@ void EmitModel(YAML::Emitter& out, const StateSpaceModel& m) {
   for (const auto& s : m.source) {
     out << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "file" << YAML::Value << YAML::DoubleQuoted << s.file;
-    out << YAML::Key << "from" << YAML::Value << FormatDouble(s.from_s);
-    out << YAML::Key << "to" << YAML::Value << FormatDouble(s.to_s);
+    out << YAML::Key << "from" << YAML::Value << common::FormatDouble(s.from_s);
+    out << YAML::Key << "to" << YAML::Value << common::FormatDouble(s.to_s);
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
   out << YAML::EndMap;
 }
 
-void WriteText(const std::string& text, const std::string& path) { WriteWholeFile<ModelFileError>(text, path); }
+void WriteText(const std::string& text, const std::string& path) { common::WriteWholeFile<ModelFileError>(text, path); }
 
-std::string ReadText(const std::string& path) { return ReadWholeFile<ModelFileError>(path, "model file"); }
+std::string ReadText(const std::string& path) { return common::ReadWholeFile<ModelFileError>(path, "model file"); }
 
 // ---------- reading ----------
 
 // The shared strict reader plus the model file's vectors, matrices and models.
-class Reader : public StrictYamlReader<ModelFileError> {
+class Reader : public common::StrictYamlReader<ModelFileError> {
  public:
-  using StrictYamlReader::StrictYamlReader;
+  using common::StrictYamlReader<ModelFileError>::StrictYamlReader;
 
   Eigen::VectorXd Vector(const YAML::Node& n, const std::string& path, Eigen::Index expected) const {
     if (!n.IsSequence()) Fail(n, path, "expected a list of numbers");
@@ -224,18 +224,10 @@ class Reader : public StrictYamlReader<ModelFileError> {
 };
 
 YAML::Node Parse(const std::string& text, const std::string& origin) {
-  return ParseStrictYaml<ModelFileError>(text, origin);
+  return common::ParseStrictYaml<ModelFileError>(text, origin);
 }
 
 }  // namespace
-
-std::string FormatDouble(double v) {
-  if (std::isnan(v)) return ".nan";
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, res.ptr);
-}
 
 std::string ModelToYaml(const StateSpaceModel& model) {
   ValidateModel(model);

@@ -32,12 +32,10 @@
 
 #include <string>
 
+#include "common/format.h"
 #include "fdi/model.h"
 
 namespace helisim::fdi {
-
-/// Shortest decimal form that parses back to exactly `v` (".nan", ".inf", "-.inf" for non-finite).
-std::string FormatDouble(double v);
 
 std::string ModelToYaml(const StateSpaceModel& model);
 std::string BankToYaml(const Bank& bank);

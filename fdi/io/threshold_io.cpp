@@ -6,12 +6,12 @@
 #include <set>
 
 #include "fdi/io/model_io.h"
-#include "fdi/io/strict_yaml.h"
+#include "common/strict_yaml.h"
 
 namespace helisim::fdi {
 namespace {
 
-using Reader = StrictYamlReader<ThresholdFileError>;
+using Reader = common::StrictYamlReader<ThresholdFileError>;
 
 bool Finite(double v) { return std::isfinite(v); }
 
@@ -25,13 +25,13 @@ std::string ThresholdsToYaml(const CalibrationReport& report, const MonitorConfi
   out << YAML::Key << "detector" << YAML::Value << YAML::Flow << YAML::BeginMap;
   out << YAML::Key << "type" << YAML::Value << DetectorTypeName(config.detector.type);
   out << YAML::Key << "persistence" << YAML::Value << config.detector.persistence;
-  out << YAML::Key << "cusum_drift" << YAML::Value << FormatDouble(config.detector.cusum_drift);
+  out << YAML::Key << "cusum_drift" << YAML::Value << common::FormatDouble(config.detector.cusum_drift);
   out << YAML::Key << "glr_window" << YAML::Value << config.detector.glr_window;
   out << YAML::EndMap;
-  out << YAML::Key << "false_alarms_per_hour" << YAML::Value << FormatDouble(report.options.false_alarms_per_hour);
-  out << YAML::Key << "margin" << YAML::Value << FormatDouble(report.options.margin);
-  out << YAML::Key << "min_tail_events" << YAML::Value << FormatDouble(report.options.min_tail_events);
-  out << YAML::Key << "hours" << YAML::Value << FormatDouble(report.hours);
+  out << YAML::Key << "false_alarms_per_hour" << YAML::Value << common::FormatDouble(report.options.false_alarms_per_hour);
+  out << YAML::Key << "margin" << YAML::Value << common::FormatDouble(report.options.margin);
+  out << YAML::Key << "min_tail_events" << YAML::Value << common::FormatDouble(report.options.min_tail_events);
+  out << YAML::Key << "hours" << YAML::Value << common::FormatDouble(report.hours);
   out << YAML::Key << "runs" << YAML::Value << report.runs;
   out << YAML::Key << "channels" << YAML::Value << YAML::Block << YAML::BeginSeq;
   auto collapse_of = [&](const std::string& channel) -> const ResidualSpec* {
@@ -42,14 +42,14 @@ std::string ThresholdsToYaml(const CalibrationReport& report, const MonitorConfi
   for (const auto& c : report.channels) {
     out << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "channel" << YAML::Value << YAML::DoubleQuoted << c.channel;
-    out << YAML::Key << "threshold" << YAML::Value << FormatDouble(c.threshold);
-    out << YAML::Key << "level" << YAML::Value << FormatDouble(c.level);
+    out << YAML::Key << "threshold" << YAML::Value << common::FormatDouble(c.threshold);
+    out << YAML::Key << "level" << YAML::Value << common::FormatDouble(c.level);
     out << YAML::Key << "method" << YAML::Value << c.method;
-    out << YAML::Key << "mean" << YAML::Value << FormatDouble(c.mean);
-    out << YAML::Key << "stddev" << YAML::Value << FormatDouble(c.stddev);
-    out << YAML::Key << "max_statistic" << YAML::Value << FormatDouble(c.max_statistic);
+    out << YAML::Key << "mean" << YAML::Value << common::FormatDouble(c.mean);
+    out << YAML::Key << "stddev" << YAML::Value << common::FormatDouble(c.stddev);
+    out << YAML::Key << "max_statistic" << YAML::Value << common::FormatDouble(c.max_statistic);
     out << YAML::Key << "crossings_at_threshold" << YAML::Value << c.crossings_at_threshold;
-    out << YAML::Key << "expected_per_hour" << YAML::Value << FormatDouble(c.expected_per_hour);
+    out << YAML::Key << "expected_per_hour" << YAML::Value << common::FormatDouble(c.expected_per_hour);
     if (const ResidualSpec* spec = collapse_of(c.channel))
       out << YAML::Key << "collapse_of" << YAML::Value << CollapseSignalName(spec->collapse_of);
     out << YAML::EndMap;
@@ -59,11 +59,11 @@ std::string ThresholdsToYaml(const CalibrationReport& report, const MonitorConfi
 }
 
 void WriteThresholdFile(const std::string& path, const CalibrationReport& report, const MonitorConfig& config) {
-  WriteWholeFile<ThresholdFileError>(ThresholdsToYaml(report, config), path);
+  common::WriteWholeFile<ThresholdFileError>(ThresholdsToYaml(report, config), path);
 }
 
 ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& origin) {
-  YAML::Node root = ParseStrictYaml<ThresholdFileError>(text, origin);
+  YAML::Node root = common::ParseStrictYaml<ThresholdFileError>(text, origin);
   Reader r(origin);
   r.CheckKeys(root, "",
               {"format_version", "structure", "detector", "false_alarms_per_hour", "margin", "hours", "runs",
@@ -161,7 +161,7 @@ ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& ori
 }
 
 ThresholdFile ReadThresholdFile(const std::string& path) {
-  return ThresholdsFromYaml(ReadWholeFile<ThresholdFileError>(path, "thresholds file"), path);
+  return ThresholdsFromYaml(common::ReadWholeFile<ThresholdFileError>(path, "thresholds file"), path);
 }
 
 }  // namespace helisim::fdi

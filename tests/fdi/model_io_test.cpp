@@ -62,11 +62,11 @@ TEST(ModelIo, RoundTripIsBitIdentical) {
 
 TEST(ModelIo, FormatDoubleIsShortestRoundTrip) {
   for (double v : {0.1, 1.0 / 3.0, -2.5e-300, 1e300, 5e-324, 123456789.0, -0.0}) {
-    const std::string s = FormatDouble(v);
+    const std::string s = common::FormatDouble(v);
     EXPECT_EQ(std::strtod(s.c_str(), nullptr), v) << s;
   }
-  EXPECT_EQ(FormatDouble(0.1), "0.1");
-  EXPECT_EQ(FormatDouble(std::nan("")), ".nan");
+  EXPECT_EQ(common::FormatDouble(0.1), "0.1");
+  EXPECT_EQ(common::FormatDouble(std::nan("")), ".nan");
 }
 
 void ExpectError(const std::string& text, const std::string& needle) {

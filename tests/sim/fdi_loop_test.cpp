@@ -11,10 +11,10 @@
 #include <set>
 #include <string>
 
-#include "fdi/io/log_table.h"
 #include "fdi/io/threshold_io.h"
 #include "sensors/measurement.h"
-#include "sim/fdi_replay.h"
+#include "tests/sim/fdi_scenario.h"
+#include "sim/errors.h"
 #include "sim/log.h"
 #include "sim/run.h"
 #include "sim/scenario.h"
@@ -22,39 +22,13 @@
 namespace helisim::sim {
 namespace {
 
-const std::string kSrc = HELISIM_SOURCE_DIR;
+using test_util::kSrc;
+using test_util::Load;
+using test_util::ScenarioText;
+using test_util::TempPath;
+
 const char* kChannels[] = {"gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z",
                            "mag_x",  "mag_y",  "mag_z",  "gps_x", "gps_y", "gps_z"};
-
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("helisim_fdi_loop_" + name)).string();
-}
-
-/// 60 s hover with one 3211 per channel (the pedal one at 40-42.8 s), moderate turbulence.
-std::string ScenarioText(const std::string& faults, uint64_t seed, const std::string& extra_fdi = "",
-                         const std::string& nav = "truth", const std::string& lat_amplitude = "0.004",
-                         double lat_start = 20) {
-  char lat[160];
-  std::snprintf(lat, sizeof(lat), "  - {type: \"3211\", channel: lat, start: %g, amplitude: %s, unit_time: 0.3}\n",
-                lat_start, lat_amplitude.c_str());
-  return "format_version: 1\nduration: 60\nseed: " + std::to_string(seed) + "\nvehicle: " + kSrc +
-         "/scenarios/vehicles/xcell60.yaml\n"
-         "wind: {mean_speed: 3.0, mean_direction: 4.71238898, turbulence_enabled: 1, w20: 15.433}\n"
-         "manoeuvres:\n"
-         "  - {type: \"3211\", channel: col, start: 10, amplitude: 0.010, unit_time: 0.5}\n" +
-         std::string(lat) +
-         "  - {type: \"3211\", channel: lon, start: 30, amplitude: 0.004, unit_time: 0.3}\n"
-         "  - {type: \"3211\", channel: ped, start: 40, amplitude: 0.030, unit_time: 0.4}\n"
-         "navigation: {source: " + nav + "}\n" + (faults.empty() ? "" : "faults:\n" + faults) +
-         "fdi:\n  bank: " + kSrc + "/scenarios/banks/okid.yaml\n  thresholds: " + kSrc +
-         "/scenarios/banks/okid.thresholds.yaml\n  collapse_window: 1.0\n" + extra_fdi;
-}
-
-Scenario Load(const std::string& text, const std::string& name) {
-  const std::string path = TempPath(name + ".yaml");
-  std::ofstream(path) << text;
-  return LoadScenario(path);
-}
 
 /// Alarms raised on a channel other than `own` (either of its residuals) in [t0, t1).
 int OtherAlarms(const RunResult& r, const std::string& own, double t0, double t1) {
@@ -144,86 +118,7 @@ TEST(FdiLoop, FaultOutsideTheEnvelopeIsConfirmedAfterReentry) {
   EXPECT_NEAR(r.faults[0].detection_time_s, confirmation - 36.0, 1e-9) << "the warning alone is not a detection";
 }
 
-// helisim fdi's path: the same faults injected offline into the recorded fault-free log give the
-// loop's detections to the tick (navigation on the truth, so the loop does not react to them).
-TEST(FdiLoop, OfflineInjectionEqualsTheLoopToTheTick) {
-  const std::string faults =
-      "  - {channel: gyro_x, type: drift, start: 41, duration: 5, offset: 0.02}\n"
-      "  - {channel: mag_z, type: stuck, start: 43, duration: 6}\n"
-      "  - {channel: gyro_z, type: multiplicative, start: 40.5, duration: 8, factor: 0.5}\n"
-      "  - {channel: gps_x, type: drift, start: 45, offset: 0.3}\n";
-  const Scenario with = Load(ScenarioText(faults, 23), "offline_with");
-  const RunResult loop = sim::Run(with, RunOptions{});
-  ASSERT_EQ(loop.status, RunStatus::kCompleted);
 
-  const Scenario clean = Load(ScenarioText("", 23), "offline_clean");
-  const std::string csv = TempPath("offline_clean.csv");
-  {
-    CsvLogWriter w(csv);
-    RunOptions o;
-    o.log = &w;
-    ASSERT_EQ(sim::Run(clean, o).status, RunStatus::kCompleted);
-  }
-  const fdi::LogTable table = fdi::LogTable::ReadCsv(csv);
-  LogFdiOptions lo;
-  lo.inject = with.faults;
-  lo.seed = with.seed;
-  const LogFdiResult off = RunFdiOnLog(table, with.fdi.bank, with.fdi.monitor, lo);
-  ASSERT_EQ(off.faults.size(), loop.faults.size());
-  int detected = 0;
-  for (size_t i = 0; i < off.faults.size(); ++i) {
-    SCOPED_TRACE(loop.faults[i].channel);
-    EXPECT_EQ(off.faults[i].detected, loop.faults[i].detected);
-    EXPECT_EQ(off.faults[i].detected_by, loop.faults[i].detected_by);
-    EXPECT_EQ(off.faults[i].detection_time_s, loop.faults[i].detection_time_s);  // same tick: exact
-    detected += loop.faults[i].detected;
-  }
-  EXPECT_GE(detected, 3) << "the comparison must involve real detections";
-  std::vector<std::string> a, b;
-  for (const auto& e : loop.events)
-    if (e.kind.rfind("fdi_", 0) == 0) a.push_back(FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
-  for (const auto& e : off.events)
-    if (e.kind.rfind("fdi_", 0) == 0) b.push_back(FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
-  EXPECT_EQ(a, b);
-  std::filesystem::remove(csv);
-}
-
-// An alarm standing since before a fault's onset (here mag_x, its threshold set so low that it
-// alarms from the end of the warm-up on) is not that fault's detection: detected_by names the channel
-// of the first alarm raised in the fault's window.
-TEST(FdiLoop, DetectedByIgnoresAnAlarmStandingBeforeTheOnset) {
-  const Scenario s = Load(ScenarioText("  - {channel: gyro_y, type: stuck, start: 41, duration: 10}\n", 24), "standing");
-  fdi::MonitorConfig config = s.fdi.monitor;
-  bool found = false;
-  for (auto& th : config.thresholds)
-    if (th.channel == "mag_x") {
-      th.threshold = 1e-12;
-      found = true;
-    }
-  ASSERT_TRUE(found);
-  const Scenario clean = Load(ScenarioText("", 24), "standing_clean");
-  const std::string csv = TempPath("standing_clean.csv");
-  {
-    CsvLogWriter w(csv);
-    RunOptions o;
-    o.log = &w;
-    ASSERT_EQ(sim::Run(clean, o).status, RunStatus::kCompleted);
-  }
-  LogFdiOptions lo;
-  lo.inject = s.faults;
-  lo.seed = s.seed;
-  const LogFdiResult off = RunFdiOnLog(fdi::LogTable::ReadCsv(csv), s.fdi.bank, config, lo);
-  std::filesystem::remove(csv);
-  double mag_x_alarm = -1;
-  for (const auto& e : off.events)
-    if (e.kind == "fdi_alarm" && e.channel == "mag_x" && mag_x_alarm < 0) mag_x_alarm = e.t;
-  ASSERT_GE(mag_x_alarm, 0.0);
-  ASSERT_LT(mag_x_alarm, 41.0) << "the mag_x alarm must stand before the onset";
-  ASSERT_EQ(off.faults.size(), 1u);
-  EXPECT_TRUE(off.faults[0].detected);
-  EXPECT_EQ(off.faults[0].detected_by, "gyro_y");
-  EXPECT_GT(off.faults[0].detection_time_s, 0.0);
-}
 
 // Thresholds calibrated at 1 false alarm per hour (seeds 11-30): on fault-free flights with other
 // seeds the alarms stay within what that rate allows (24 residuals, Poisson 99.9% bound).

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "sensors/measurement.h"
+#include "sim/errors.h"
 #include "sim/log.h"
 #include "sim/run.h"
 #include "sim/scenario.h"

@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "sim/errors.h"
 #include "sim/log.h"
 #include "sensors/rng.h"
 #include "sim/run.h"

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 
+#include "sim/errors.h"
 #include "sim/scenario.h"
 
 namespace fs = std::filesystem;
@@ -62,11 +63,11 @@ TEST(DefaultScenario, LoadsWithItsManoeuvresAndVehicle) {
 
 TEST(DefaultScenario, VehicleFileHoldsEveryParameterWithItsDefault) {
   // the vehicle file documents every parameter: each key is present and equals the code's default
-  const helisim::sim::YamlMap vm = helisim::sim::YamlMap::LoadFile(kSource + "/scenarios/vehicles/xcell60.yaml");
+  const helisim::common::YamlMap vm = helisim::common::YamlMap::LoadFile(kSource + "/scenarios/vehicles/xcell60.yaml");
   const helisim::dynamics::VehicleParams def;
   for (const auto& f : helisim::dynamics::VehicleParamSpecs()) {
     EXPECT_TRUE(vm.Has(f.key)) << "scenarios/vehicles/xcell60.yaml lacks " << f.key;
-    helisim::sim::YamlMap m = vm;
+    helisim::common::YamlMap m = vm;
     EXPECT_DOUBLE_EQ(m.Number(f.key, -1e300, -1e300, 1e300), def.*(f.member)) << f.key;
   }
 }

@@ -11,9 +11,9 @@
 #include <cmath>
 #include <thread>
 
-#include "sim/campaign.h"
-#include "sim/campaign_runner.h"
-#include "tests/sim/campaign_test_util.h"
+#include "campaign/campaign.h"
+#include "campaign/runner.h"
+#include "tests/campaign/campaign_test_util.h"
 #include "tests/tools/cli_test_util.h"
 
 namespace helisim::tools {
@@ -41,7 +41,7 @@ const char* kCampaign =
 class CampaignCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scratch_ = new sim::campaign_test::Scratch("cli");
+    scratch_ = new campaign::test_util::Scratch("cli");
     file_ = scratch_->Write("c.yaml", kCampaign);
     const auto r = Sh("campaign " + file_ + " --out " + scratch_->Path("ref") + " --jobs 1 --export-training " +
                       scratch_->Path("train"));
@@ -53,11 +53,11 @@ class CampaignCli : public ::testing::Test {
     delete scratch_;
     scratch_ = nullptr;
   }
-  static sim::campaign_test::Scratch* scratch_;
+  static campaign::test_util::Scratch* scratch_;
   static std::string file_, ref_, ref_out_;
   static bool ref_ok_;
 };
-sim::campaign_test::Scratch* CampaignCli::scratch_ = nullptr;
+campaign::test_util::Scratch* CampaignCli::scratch_ = nullptr;
 std::string CampaignCli::file_, CampaignCli::ref_, CampaignCli::ref_out_;
 bool CampaignCli::ref_ok_ = false;
 
@@ -72,13 +72,13 @@ TEST_F(CampaignCli, CompletesWithAFailingRunAndWritesItsOutputs) {
   // 3 fault-free + 2 channels x 2 cells x 2 runs
   EXPECT_EQ(Rows(ref_), 11);
   // run 5 has the 900 kg helicopter: recorded with its reason, the others completed
-  const sim::Campaign c = sim::LoadCampaign(file_);
+  const campaign::Campaign c = campaign::LoadCampaign(file_);
   std::istringstream in(ref_);
   std::string line;
   std::getline(in, line);
   int completed = 0;
   while (std::getline(in, line)) {
-    const sim::RunRecord r = sim::ParseRunRow(c, line);
+    const campaign::RunRecord r = campaign::ParseRunRow(c, line);
     if (r.run == 5) {
       EXPECT_NE(r.status, "completed") << line;
       EXPECT_FALSE(r.status_reason.empty());
@@ -186,10 +186,10 @@ TEST_F(CampaignCli, TrainingHdf5HasLabelsWhereTheFaultsAre) {
   H5Fclose(f);
   EXPECT_EQ(d[0], 11u);
   EXPECT_EQ(d[1], 401u);  // 4 s at 100 Hz
-  const sim::Campaign c = sim::LoadCampaign(file_);
+  const campaign::Campaign c = campaign::LoadCampaign(file_);
   for (hsize_t r = 0; r < d[0]; ++r) {
-    const sim::RunPlan p = sim::PlanRun(c, static_cast<long>(r));
-    const sim::CampaignCell& cell = c.cells[static_cast<size_t>(p.cell)];
+    const campaign::RunPlan p = campaign::PlanRun(c, static_cast<long>(r));
+    const campaign::CampaignCell& cell = c.cells[static_cast<size_t>(p.cell)];
     double start = -1;
     for (const auto& kv : p.values)
       if (kv.first == "faults[0].start") start = std::stod(kv.second);

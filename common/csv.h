@@ -1,0 +1,54 @@
+#pragma once
+/// \file
+/// CSV as RFC 4180 writes it, read and written in one place for every CSV the project reads or
+/// writes (log.csv, events.csv, runs.csv, the campaign journal, imported and training logs).
+///
+/// Writing: a field is quoted when it holds a comma, a double quote, a line break, or a leading or
+/// trailing space; a double quote inside is doubled. Numbers go through common/format.h.
+/// Reading: fields separated by commas; a quoted field may hold commas, doubled quotes and line
+/// breaks; a record ends at an unquoted line break (LF or CRLF). Unquoted fields are returned as
+/// they are (a reader that wants them trimmed says so).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace helisim::common {
+
+/// `s` as one CSV field (quoted where needed).
+std::string CsvField(const std::string& s);
+/// Appends CsvField(s).
+void AppendCsvField(std::string* out, const std::string& s);
+
+/// The fields of one record given as one line (no line break inside a quoted field; a trailing
+/// '\r' or '\n' is dropped).
+std::vector<std::string> SplitCsvLine(std::string_view line);
+
+/// Reads records one at a time from CSV text, tracking the line each record starts on.
+class CsvReader {
+ public:
+  explicit CsvReader(std::string_view text) : text_(text) {}
+  /// The next record's fields; false at the end of the text. A quoted field left open at the end
+  /// of the text ends there (unterminated() tells).
+  bool Next(std::vector<std::string>* fields);
+  /// 1-based line of the start of the record Next() returned last.
+  int line() const { return record_line_; }
+  /// The raw text of the record Next() returned last, without its line break.
+  std::string_view raw() const { return raw_; }
+  /// The last record ended inside an open quote.
+  bool unterminated() const { return unterminated_; }
+
+ private:
+  std::string_view text_;
+  size_t pos_ = 0;
+  int next_line_ = 1;
+  int record_line_ = 0;
+  std::string_view raw_;
+  bool unterminated_ = false;
+};
+
+/// Splits "a,b,c" (an option value) into trimmed items; empty items are kept as "" (the caller
+/// decides whether they are an error).
+std::vector<std::string> SplitList(const std::string& list);
+
+}  // namespace helisim::common

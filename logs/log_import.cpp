@@ -1,0 +1,872 @@
+// Import of real logs: maps (YAML), the CSV folder reader, airborne segments, the causal resampler.
+#include "logs/log_import.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <cerrno>
+#include <functional>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+#include "common/strict_yaml.h"
+
+namespace helisim::logs {
+namespace {
+
+namespace fs = std::filesystem;
+using ulog::ULogContents;
+using ulog::TopicSeries;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---------- map parsing ----------
+
+std::string Where(const YAML::Node& n, const std::string& origin, const std::string& key) {
+  return origin + ":" + std::to_string(n.Mark().line + 1) + ": " + key;
+}
+
+std::string Str(const YAML::Node& n, const std::string& origin, const std::string& key) {
+  if (!n || !n.IsScalar()) throw LogMapError(Where(n, origin, key) + ": expected a string");
+  return n.as<std::string>();
+}
+
+double Num(const YAML::Node& n, const std::string& origin, const std::string& key) {
+  if (!n.IsScalar()) throw LogMapError(Where(n, origin, key) + ": expected a number");
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw LogMapError(Where(n, origin, key) + ": '" + n.as<std::string>() + "' is not a number");
+  }
+}
+
+std::vector<std::string> StrList(const YAML::Node& n, const std::string& origin, const std::string& key) {
+  std::vector<std::string> v;
+  if (n.IsScalar()) {
+    v.push_back(n.as<std::string>());
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) v.push_back(Str(e, origin, key));
+  } else {
+    throw LogMapError(Where(n, origin, key) + ": expected a string or a list of strings");
+  }
+  if (v.empty()) throw LogMapError(Where(n, origin, key) + ": empty list");
+  return v;
+}
+
+std::array<std::string, 3> Str3(const YAML::Node& n, const std::string& origin, const std::string& key) {
+  const auto v = StrList(n, origin, key);
+  if (v.size() != 3) throw LogMapError(Where(n, origin, key) + ": expected 3 names");
+  return {v[0], v[1], v[2]};
+}
+
+// The same, for the required key `k` of the mapping `parent`: a missing key is named at the line
+// of the mapping that lacks it.
+YAML::Node Need(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+  const YAML::Node n = parent[k];
+  if (!n) throw LogMapError(Where(parent, origin, key) + ": missing (required)");
+  return n;
+}
+std::string Str(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+  return Str(Need(parent, k, origin, key), origin, key);
+}
+double Num(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+  return Num(Need(parent, k, origin, key), origin, key);
+}
+std::vector<std::string> StrList(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+  return StrList(Need(parent, k, origin, key), origin, key);
+}
+std::array<std::string, 3> Str3(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+  return Str3(Need(parent, k, origin, key), origin, key);
+}
+
+void CheckKeys(const YAML::Node& n, const std::string& origin, const std::string& what, std::initializer_list<const char*> keys) {
+  if (!n.IsMap()) throw LogMapError(Where(n, origin, what) + ": expected a mapping");
+  for (const auto& kv : n) {
+    const std::string k = kv.first.as<std::string>();
+    if (std::none_of(keys.begin(), keys.end(), [&](const char* a) { return k == a; })) {
+      std::string allowed;
+      for (const char* a : keys) allowed += std::string(allowed.empty() ? "" : ", ") + a;
+      throw LogMapError(Where(kv.first, origin, what + "." + k) + ": unknown key (allowed: " + allowed + ")");
+    }
+  }
+}
+
+double Scale(const YAML::Node& n, const std::string& origin, const std::string& key) {
+  double s = n["scale"] ? Num(n, "scale", origin, key + ".scale") : 1.0;
+  if (n["sign"]) {
+    const double sg = Num(n, "sign", origin, key + ".sign");
+    if (sg != 1.0 && sg != -1.0) throw LogMapError(Where(n["sign"], origin, key + ".sign") + ": must be 1 or -1");
+    s *= sg;
+  }
+  return s;
+}
+
+MapState ParseState(const YAML::Node& n, const std::string& origin, const std::string& key) {
+  CheckKeys(n, origin, key, {"topic", "field", "equals", "not_equals", "scale", "sign", "margin_m", "ground"});
+  MapState s;
+  s.topics = StrList(n, "topic", origin, key + ".topic");
+  s.field = Str(n, "field", origin, key + ".field");
+  if (n["equals"]) s.equals = Num(n, "equals", origin, key + ".equals");
+  if (n["not_equals"]) {
+    s.equals = Num(n, "not_equals", origin, key + ".not_equals");
+    s.negate = true;
+  }
+  return s;
+}
+
+// ---------- small helpers ----------
+
+const ULogContents::TopicInfo* FindTopic(const ULogContents& log, const std::string& topic, int instance) {
+  for (const auto& t : log.topics)
+    if (t.sub.topic == topic && t.sub.multi_id == instance) return &t;
+  return nullptr;
+}
+
+bool HasField(const ULogContents::TopicInfo& t, const std::string& field) {
+  return t.sub.format && t.sub.format->FieldIndex(field) >= 0;
+}
+
+std::vector<std::string> GroupFields(const MapGroup& g) {
+  std::vector<std::string> f;
+  for (const auto& c : g.channels) f.push_back(c.field);
+  for (const auto& v : g.vectors) f.insert(f.end(), v.fields.begin(), v.fields.end());
+  if (g.geodetic) {
+    f.push_back(g.geodetic->lat);
+    f.push_back(g.geodetic->lon);
+    f.push_back(g.geodetic->alt);
+  }
+  if (!g.valid_field.empty()) f.push_back(g.valid_field);
+  return f;
+}
+
+std::string GroupMismatch(const MapGroup& g, const ULogContents& log) {
+  std::string why;
+  for (const auto& t : g.topics) {
+    const auto* ti = FindTopic(log, t, g.instance);
+    if (!ti || ti->count == 0) {
+      why = "no data of topic '" + t + "' instance " + std::to_string(g.instance);
+      continue;
+    }
+    for (const auto& f : GroupFields(g))
+      if (!HasField(*ti, f)) {
+        why = "topic '" + t + "' has no field '" + f + "'";
+        goto next;
+      }
+    return "";
+  next:;
+  }
+  return "group '" + g.group + "': " + why;
+}
+
+// Samples of a state (time us, value) from the first present alternative topic; empty if none.
+std::vector<std::pair<std::uint64_t, double>> StateSamples(const ULogContents& log, const MapState& s) {
+  std::vector<std::pair<std::uint64_t, double>> out;
+  for (const auto& t : s.topics) {
+    const TopicSeries* ts = log.Find(t, 0);
+    if (!ts || ts->rows() == 0) continue;
+    const int j = ts->FieldIndex(s.field);
+    if (j < 0) continue;
+    for (std::size_t i = 0; i < ts->rows(); ++i) out.emplace_back(ts->timestamp_us[i], ts->at(i, static_cast<std::size_t>(j)));
+    std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    return out;
+  }
+  return out;
+}
+
+// A boolean step function: value at time t = state of the last event at or before t (false before).
+struct Steps {
+  std::vector<std::pair<std::uint64_t, bool>> ev;
+  bool At(double t_us) const {
+    bool v = false;
+    for (const auto& e : ev) {  // used on small event lists only
+      if (static_cast<double>(e.first) > t_us) break;
+      v = e.second;
+    }
+    return v;
+  }
+};
+
+Steps ToSteps(const std::vector<std::pair<std::uint64_t, double>>& s, const std::function<bool(double)>& pred) {
+  Steps st;
+  for (const auto& [t, v] : s) {
+    const bool b = pred(v);
+    if (st.ev.empty() || st.ev.back().second != b) st.ev.emplace_back(t, b);
+  }
+  return st;
+}
+
+Steps And(const Steps& a, const Steps& b) {
+  std::set<std::uint64_t> times;
+  for (const auto& e : a.ev) times.insert(e.first);
+  for (const auto& e : b.ev) times.insert(e.first);
+  Steps o;
+  for (std::uint64_t t : times) {
+    const bool v = a.At(static_cast<double>(t)) && b.At(static_cast<double>(t));
+    if (o.ev.empty() || o.ev.back().second != v) o.ev.emplace_back(t, v);
+  }
+  return o;
+}
+
+Steps AirborneSteps(const ULogContents& log, const AirborneSpec& spec, std::string* method, std::uint64_t* end_us) {
+  *end_us = 0;
+  auto note_end = [&](const std::vector<std::pair<std::uint64_t, double>>& s) {
+    if (!s.empty()) *end_us = std::max(*end_us, s.back().first);
+  };
+  auto state_pred = [](const MapState& s) {
+    return [s](double v) { return s.negate ? v != s.equals : v == s.equals; };
+  };
+  if (spec.airborne_when) {
+    const auto s = StateSamples(log, *spec.airborne_when);
+    if (!s.empty()) {
+      note_end(s);
+      if (method) *method = "land detector (" + spec.airborne_when->topics.front() + "." + spec.airborne_when->field + ")";
+      return ToSteps(s, state_pred(*spec.airborne_when));
+    }
+  }
+  std::optional<Steps> armed, alt;
+  if (spec.armed) {
+    const auto s = StateSamples(log, *spec.armed);
+    if (!s.empty()) {
+      note_end(s);
+      armed = ToSteps(s, state_pred(*spec.armed));
+    }
+  }
+  if (spec.altitude) {
+    const auto s = StateSamples(log, *spec.altitude);
+    double ground = spec.ground_is_zero ? 0.0 : kNaN;
+    for (const auto& e : s)
+      if (std::isnan(ground) && std::isfinite(e.second)) ground = spec.altitude_scale * e.second;
+    if (!s.empty() && std::isfinite(ground)) {
+      note_end(s);
+      const double sc = spec.altitude_scale, m = spec.margin_m;
+      alt = ToSteps(s, [=](double v) { return std::isfinite(v) && sc * v - ground > m; });
+    }
+  }
+  std::ostringstream mm;
+  if (spec.altitude) mm << "altitude " << spec.altitude->topics.front() << "." << spec.altitude->field << " > "
+                        << (spec.ground_is_zero ? "0" : "first sample") << " + " << spec.margin_m << " m";
+  if (armed && alt) {
+    if (method) *method = "armed (" + spec.armed->topics.front() + "." + spec.armed->field + ") and " + mm.str();
+    return And(*armed, *alt);
+  }
+  if (armed) {
+    if (method) *method = "armed (" + spec.armed->topics.front() + "." + spec.armed->field + ")";
+    return *armed;
+  }
+  if (alt) {
+    if (method) *method = mm.str();
+    return *alt;
+  }
+  if (method) *method = "none (no land detector, arming state or altitude in the log)";
+  return {};
+}
+
+// ---------- CSV folder ----------
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+double ParseCell(const std::string& s) {
+  if (s.empty()) return kNaN;
+  const char* b = s.c_str();
+  char* e = nullptr;
+  const double v = std::strtod(b, &e);
+  if (e == b) return kNaN;
+  while (*e == ' ') ++e;
+  return *e == '\0' ? v : kNaN;
+}
+
+std::string ToChars(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+}  // namespace
+
+// ---------- public: maps ----------
+
+LogMap ParseLogMap(const std::string& text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw LogMapError(origin + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+  }
+  try {
+    CheckKeys(root, origin, "map", {"name", "description", "priority", "source", "requires", "rate_group", "groups", "labels", "airborne"});
+    LogMap m;
+    m.origin = origin;
+    m.name = Str(root, "name", origin, "name");
+    if (root["description"]) m.description = Str(root, "description", origin, "description");
+    if (root["priority"]) m.priority = static_cast<int>(Num(root, "priority", origin, "priority"));
+    if (root["source"]) m.source = Str(root, "source", origin, "source");
+    if (m.source != "ulog" && m.source != "csv_folder")
+      throw LogMapError(Where(root["source"], origin, "source") + ": must be 'ulog' or 'csv_folder'");
+    if (root["requires"]) m.requires_topics = StrList(root, "requires", origin, "requires");
+    if (root["rate_group"]) m.rate_group = Str(root, "rate_group", origin, "rate_group");
+    const YAML::Node groups = root["groups"];
+    if (!groups || !groups.IsSequence() || groups.size() == 0)
+      throw LogMapError((groups ? Where(groups, origin, "groups") : Where(root, origin, "groups")) + ": must be a non-empty list");
+    std::set<std::string> names;
+    auto add_name = [&](const std::string& n, const YAML::Node& at, const std::string& key) {
+      if (!names.insert(n).second) throw LogMapError(Where(at, origin, key) + ": column '" + n + "' defined twice");
+    };
+    for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+      const YAML::Node g = groups[gi];
+      const std::string gk = "groups[" + std::to_string(gi) + "]";
+      CheckKeys(g, origin, gk, {"group", "topic", "instance", "flag", "optional", "channels", "vectors", "geodetic", "valid"});
+      MapGroup mg;
+      mg.group = Str(g, "group", origin, gk + ".group");
+      mg.topics = StrList(g, "topic", origin, gk + ".topic");
+      if (g["instance"]) mg.instance = static_cast<int>(Num(g, "instance", origin, gk + ".instance"));
+      if (g["flag"]) mg.flag = g["flag"].as<bool>();
+      if (g["optional"]) mg.optional = g["optional"].as<bool>();
+      if (mg.flag) add_name(mg.group + "_new", g, gk + ".flag");
+      if (g["channels"]) {
+        for (std::size_t ci = 0; ci < g["channels"].size(); ++ci) {
+          const YAML::Node c = g["channels"][ci];
+          const std::string ck = gk + ".channels[" + std::to_string(ci) + "]";
+          CheckKeys(c, origin, ck, {"name", "field", "scale", "sign", "offset", "transform"});
+          MapChannel ch;
+          ch.name = Str(c, "name", origin, ck + ".name");
+          ch.field = Str(c, "field", origin, ck + ".field");
+          ch.scale = Scale(c, origin, ck);
+          if (c["offset"]) ch.offset = Num(c, "offset", origin, ck + ".offset");
+          if (c["transform"]) ch.transform = Str(c, "transform", origin, ck + ".transform");
+          if (!ch.transform.empty() && ch.transform != "pressure_to_altitude")
+            throw LogMapError(Where(c["transform"], origin, ck + ".transform") + ": unknown transform (known: pressure_to_altitude)");
+          add_name(ch.name, c, ck + ".name");
+          mg.channels.push_back(ch);
+        }
+      }
+      if (g["vectors"]) {
+        for (std::size_t vi = 0; vi < g["vectors"].size(); ++vi) {
+          const YAML::Node v = g["vectors"][vi];
+          const std::string vk = gk + ".vectors[" + std::to_string(vi) + "]";
+          CheckKeys(v, origin, vk, {"names", "fields", "scale", "sign", "frame"});
+          MapVector mv;
+          mv.names = Str3(v, "names", origin, vk + ".names");
+          mv.fields = Str3(v, "fields", origin, vk + ".fields");
+          mv.scale = Scale(v, origin, vk);
+          const std::string fr = v["frame"] ? Str(v, "frame", origin, vk + ".frame") : "same";
+          if (fr == "same") mv.frame = VectorFrame::kSame;
+          else if (fr == "flu_to_frd") mv.frame = VectorFrame::kFluToFrd;
+          else if (fr == "enu_to_ned") mv.frame = VectorFrame::kEnuToNed;
+          else throw LogMapError(Where(v["frame"], origin, vk + ".frame") + ": '" + fr + "' (known: same, flu_to_frd, enu_to_ned)");
+          for (const auto& n : mv.names) add_name(n, v, vk + ".names");
+          mg.vectors.push_back(mv);
+        }
+      }
+      if (g["geodetic"]) {
+        const YAML::Node d = g["geodetic"];
+        const std::string dk = gk + ".geodetic";
+        CheckKeys(d, origin, dk, {"names", "lat", "lon", "alt", "deg_scale", "alt_scale"});
+        MapGeodetic gd;
+        if (d["names"]) gd.names = Str3(d, "names", origin, dk + ".names");
+        gd.lat = Str(d, "lat", origin, dk + ".lat");
+        gd.lon = Str(d, "lon", origin, dk + ".lon");
+        gd.alt = Str(d, "alt", origin, dk + ".alt");
+        if (d["deg_scale"]) gd.deg_scale = Num(d, "deg_scale", origin, dk + ".deg_scale");
+        if (d["alt_scale"]) gd.alt_scale = Num(d, "alt_scale", origin, dk + ".alt_scale");
+        for (const auto& n : gd.names) add_name(n, d, dk + ".names");
+        mg.geodetic = gd;
+      }
+      if (g["valid"]) {
+        CheckKeys(g["valid"], origin, gk + ".valid", {"field", "min"});
+        mg.valid_field = Str(g["valid"], "field", origin, gk + ".valid.field");
+        mg.valid_min = Num(g["valid"], "min", origin, gk + ".valid.min");
+      }
+      if (mg.channels.empty() && mg.vectors.empty() && !mg.geodetic)
+        throw LogMapError(Where(g, origin, gk) + ": a group needs channels, vectors or geodetic");
+      m.groups.push_back(mg);
+    }
+    if (!m.rate_group.empty() &&
+        std::none_of(m.groups.begin(), m.groups.end(), [&](const MapGroup& g) { return g.group == m.rate_group; }))
+      throw LogMapError(Where(root["rate_group"], origin, "rate_group") + ": no group named '" + m.rate_group + "'");
+    if (root["labels"]) {
+      for (std::size_t li = 0; li < root["labels"].size(); ++li) {
+        const YAML::Node l = root["labels"][li];
+        const std::string lk = "labels[" + std::to_string(li) + "]";
+        CheckKeys(l, origin, lk, {"name", "topic", "field", "equals"});
+        MapLabel ml;
+        ml.name = Str(l, "name", origin, lk + ".name");
+        ml.topics = StrList(l, "topic", origin, lk + ".topic");
+        ml.field = Str(l, "field", origin, lk + ".field");
+        if (l["equals"]) ml.equals = Num(l, "equals", origin, lk + ".equals");
+        add_name(ml.name, l, lk + ".name");
+        m.labels.push_back(ml);
+      }
+    }
+    if (root["airborne"]) {
+      const YAML::Node a = root["airborne"];
+      CheckKeys(a, origin, "airborne", {"airborne_when", "armed", "altitude"});
+      if (a["airborne_when"]) m.airborne.airborne_when = ParseState(a["airborne_when"], origin, "airborne.airborne_when");
+      if (a["armed"]) m.airborne.armed = ParseState(a["armed"], origin, "airborne.armed");
+      if (a["altitude"]) {
+        const YAML::Node h = a["altitude"];
+        m.airborne.altitude = ParseState(h, origin, "airborne.altitude");
+        m.airborne.altitude_scale = Scale(h, origin, "airborne.altitude");
+        if (h["margin_m"]) m.airborne.margin_m = Num(h, "margin_m", origin, "airborne.altitude.margin_m");
+        if (h["ground"]) {
+          const std::string gr = Str(h, "ground", origin, "airborne.altitude.ground");
+          if (gr != "first" && gr != "zero")
+            throw LogMapError(Where(h["ground"], origin, "airborne.altitude.ground") + ": must be 'first' or 'zero'");
+          m.airborne.ground_is_zero = gr == "zero";
+        }
+      }
+    }
+    return m;
+  } catch (const YAML::Exception& e) {
+    throw LogMapError(origin + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+LogMap ReadLogMap(const std::string& path) {
+  return ParseLogMap(common::ReadWholeFile<LogMapError>(path, "map file"), path);
+}
+
+std::vector<LogMap> ReadLogMapDir(const std::string& dir) {
+  std::vector<LogMap> maps;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw LogMapError(dir + ": not a folder of map files");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& p : files) maps.push_back(ReadLogMap(p.string()));
+  std::stable_sort(maps.begin(), maps.end(), [](const LogMap& a, const LogMap& b) { return a.priority > b.priority; });
+  return maps;
+}
+
+// ---------- public: reading ----------
+
+ULogContents ReadCsvFolder(const std::string& dir) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".csv") files.push_back(e.path());
+  if (ec) throw LogFormatError(dir + ": cannot list the folder: " + ec.message());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw LogFormatError(dir + ": no *.csv files in the folder");
+  // common prefix of the stems, cut after its last '-'
+  std::string prefix = files.front().stem().string();
+  for (const auto& f : files) {
+    const std::string s = f.stem().string();
+    std::size_t i = 0;
+    while (i < prefix.size() && i < s.size() && prefix[i] == s[i]) ++i;
+    prefix.resize(i);
+  }
+  const std::size_t dash = prefix.rfind('-');
+  prefix = files.size() > 1 && dash != std::string::npos ? prefix.substr(0, dash + 1) : "";
+
+  ULogContents c;
+  c.summary.origin = dir;
+  std::uint64_t t0 = std::numeric_limits<std::uint64_t>::max();
+  for (const auto& f : files) {
+    std::ifstream in(f);
+    if (!in) throw LogFormatError(f.string() + ": cannot open");
+    std::string line;
+    if (!std::getline(in, line)) {
+      c.summary.skipped.push_back({0, 0, f.filename().string() + ": empty file"});
+      continue;
+    }
+    const auto header = SplitCsv(line);
+    if (header.empty() || header[0] != "%time") {
+      c.summary.skipped.push_back({1, line.size(), f.filename().string() + ":1: first column is not %time; file skipped"});
+      continue;
+    }
+    TopicSeries ts;
+    ts.topic = f.stem().string().substr(prefix.size());
+    ts.fields.assign(header.begin() + 1, header.end());
+    std::uint64_t lineno = 1;
+    while (std::getline(in, line)) {
+      ++lineno;
+      if (line.empty() || line == "\r") continue;
+      const auto cells = SplitCsv(line);
+      const char* tb = cells[0].c_str();
+      char* te = nullptr;
+      errno = 0;
+      const long long ns = std::strtoll(tb, &te, 10);
+      if (cells.size() != header.size() || te == tb || *te != '\0' || errno != 0 || ns < 0) {
+        ulog::SkippedRegion r{lineno, line.size(),
+                        f.filename().string() + ":" + std::to_string(lineno) +
+                            (cells.size() != header.size()
+                                 ? ": " + std::to_string(cells.size()) + " fields, header has " + std::to_string(header.size())
+                                 : ": bad %time '" + cells[0] + "'") +
+                            "; row skipped"};
+        c.summary.skipped.push_back(r);
+        continue;
+      }
+      ts.timestamp_us.push_back(static_cast<std::uint64_t>(ns) / 1000u);
+      for (std::size_t j = 1; j < cells.size(); ++j) ts.values.push_back(ParseCell(cells[j]));
+    }
+    auto fmt = std::make_shared<ulog::Format>();
+    fmt->name = ts.topic;
+    for (std::size_t j = 0; j < ts.fields.size(); ++j) fmt->fields.push_back({ts.fields[j], ulog::BaseType::kDouble, 8 * j});
+    ULogContents::TopicInfo ti;
+    ti.sub.topic = ts.topic;
+    ti.sub.format = fmt;
+    ti.count = ts.rows();
+    if (ts.rows() > 0) {
+      ti.first_us = ts.timestamp_us.front();
+      ti.last_us = ts.timestamp_us.back();
+      ti.min_us = *std::min_element(ts.timestamp_us.begin(), ts.timestamp_us.end());
+      ti.max_us = *std::max_element(ts.timestamp_us.begin(), ts.timestamp_us.end());
+      t0 = std::min(t0, ti.min_us);
+    }
+    c.summary.data_messages += ts.rows();
+    c.topics.push_back(ti);
+    c.series[{ts.topic, 0}] = std::move(ts);
+  }
+  if (c.summary.data_messages == 0) throw LogFormatError(dir + ": no data rows in any *.csv file");
+  c.summary.header.start_time_us = t0;
+  c.summary.header.magic_ok = true;
+  return c;
+}
+
+ULogContents ReadLog(const std::string& path, const std::vector<LogMap>& maps) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return ReadCsvFolder(path);
+  if (!fs::exists(path, ec)) throw LogFormatError(path + ": no such file or folder");
+  std::set<std::string> keep;
+  for (const auto& m : maps) {
+    for (const auto& g : m.groups) keep.insert(g.topics.begin(), g.topics.end());
+    for (const auto& l : m.labels) keep.insert(l.topics.begin(), l.topics.end());
+    keep.insert(m.requires_topics.begin(), m.requires_topics.end());
+    for (const auto* s : {&m.airborne.airborne_when, &m.airborne.armed, &m.airborne.altitude})
+      if (*s) keep.insert((*s)->topics.begin(), (*s)->topics.end());
+  }
+  return ulog::CollectULogTopics(path, [&](const std::string& t, std::uint8_t) { return keep.count(t) > 0; });
+}
+
+std::string MapMismatch(const LogMap& map, const ULogContents& log) {
+  for (const auto& t : map.requires_topics) {
+    const auto* ti = FindTopic(log, t, 0);
+    if (!ti || ti->count == 0) return "required topic '" + t + "' has no data";
+  }
+  for (const auto& g : map.groups) {
+    if (g.optional) continue;
+    const std::string why = GroupMismatch(g, log);
+    if (!why.empty()) return why;
+  }
+  return "";
+}
+
+const LogMap& SelectMap(const std::vector<LogMap>& maps, const ULogContents& log, bool csv_folder) {
+  std::string why;
+  for (const auto& m : maps) {
+    if ((m.source == "csv_folder") != csv_folder) {
+      why += "\n  " + m.name + ": for " + m.source + " sources";
+      continue;
+    }
+    const std::string w = MapMismatch(m, log);
+    if (w.empty()) return m;
+    why += "\n  " + m.name + ": " + w;
+  }
+  throw InputError(log.summary.origin + ": no map fits this log; pass one with --map. Maps tried:" +
+                   (why.empty() ? std::string(" none") : why));
+}
+
+namespace {
+// The segments of airborne steps, in s from the log start t0_us; one still open ends at end_us.
+std::vector<Segment> SegmentsOf(const Steps& st, std::uint64_t end_us, std::uint64_t t0_us) {
+  const double t0 = static_cast<double>(t0_us);
+  std::vector<Segment> out;
+  std::optional<std::uint64_t> on;
+  for (const auto& [t, v] : st.ev) {
+    if (v && !on) on = t;
+    if (!v && on) {
+      out.push_back({(static_cast<double>(*on) - t0) * 1e-6, (static_cast<double>(t) - t0) * 1e-6});
+      on.reset();
+    }
+  }
+  if (on) out.push_back({(static_cast<double>(*on) - t0) * 1e-6, (static_cast<double>(end_us) - t0) * 1e-6});
+  return out;
+}
+}  // namespace
+
+std::vector<Segment> DetectAirborne(const ULogContents& log, const AirborneSpec& spec, std::string* method) {
+  std::uint64_t end_us = 0;
+  const Steps st = AirborneSteps(log, spec, method, &end_us);
+  return SegmentsOf(st, end_us, log.summary.header.start_time_us);
+}
+
+double NiceRate(double r) {
+  if (!(r > 0) || !std::isfinite(r)) throw InputError("cannot derive a grid rate from a rate of " + ToChars(r) + " Hz");
+  const double target = 1.05 * r;
+  double best = 0;
+  for (int e = -3; e <= 6; ++e)
+    for (double m : {1.0, 2.0, 2.5, 4.0, 5.0}) {
+      const double c = m * std::pow(10.0, e);
+      if (c <= target) best = std::max(best, c);
+    }
+  return best;
+}
+
+const std::vector<double>& ImportedLog::Column(const std::string& n) const {
+  for (std::size_t j = 0; j < names.size(); ++j)
+    if (names[j] == n) return columns[j];
+  throw MissingColumnError("imported log has no column '" + n + "'");
+}
+
+// ---------- resampler ----------
+
+ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOptions& opt) {
+  ImportedLog out;
+  out.map_name = map.name;
+  const std::string& origin = log.summary.origin;
+  const double start_us = static_cast<double>(log.summary.header.start_time_us);
+
+  // Per group: converted samples, time-sorted.
+  struct G {
+    const MapGroup* spec = nullptr;
+    std::vector<std::string> names;
+    std::vector<std::uint64_t> t;
+    std::vector<double> v;  // row-major, names.size() per sample
+  };
+  std::vector<G> gs;
+  for (const auto& g : map.groups) {
+    std::string topic;
+    for (const auto& cand : g.topics) {
+      const auto* ti = FindTopic(log, cand, g.instance);
+      if (!ti || ti->count == 0) continue;
+      bool ok = true;
+      for (const auto& f : GroupFields(g)) ok = ok && HasField(*ti, f);
+      if (ok) {
+        topic = cand;
+        break;
+      }
+    }
+    if (topic.empty()) {
+      if (g.optional) {
+        out.notes.push_back("group '" + g.group + "' left out: " + GroupMismatch(g, log));
+        continue;
+      }
+      throw InputError(origin + ": map '" + map.name + "' (" + map.origin + "): " + GroupMismatch(g, log));
+    }
+    const TopicSeries* ts = log.Find(topic, static_cast<std::uint8_t>(g.instance));
+    if (!ts || ts->rows() == 0) throw InputError(origin + ": topic '" + topic + "' was not kept while reading");
+    out.notes.push_back("group '" + g.group + "': " + topic + (g.instance ? " instance " + std::to_string(g.instance) : "") +
+                        ", " + std::to_string(ts->rows()) + " samples");
+    G gg;
+    gg.spec = &g;
+    auto col = [&](const std::string& f) { return static_cast<std::size_t>(ts->FieldIndex(f)); };
+    for (const auto& c : g.channels) gg.names.push_back(c.name);
+    for (const auto& v : g.vectors) gg.names.insert(gg.names.end(), v.names.begin(), v.names.end());
+    if (g.geodetic) gg.names.insert(gg.names.end(), g.geodetic->names.begin(), g.geodetic->names.end());
+    std::vector<std::size_t> order(ts->rows());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ts->timestamp_us[a] < ts->timestamp_us[b]; });
+    bool have_ref = false;
+    double lat0 = 0, lon0 = 0, h0 = 0, rm = 0, rn = 0;
+    const std::size_t vcol = g.valid_field.empty() ? 0 : col(g.valid_field);
+    // field indices looked up once, not per sample
+    std::vector<std::size_t> channel_col;
+    std::vector<char> to_altitude;  // the transform, decided once (ParseLogMap checked its name)
+    for (const auto& c : g.channels) {
+      channel_col.push_back(col(c.field));
+      to_altitude.push_back(c.transform == "pressure_to_altitude");
+    }
+    std::vector<std::array<std::size_t, 3>> vector_col;
+    for (const auto& v : g.vectors) vector_col.push_back({col(v.fields[0]), col(v.fields[1]), col(v.fields[2])});
+    std::array<std::size_t, 3> geo_col{};
+    if (g.geodetic) geo_col = {col(g.geodetic->lat), col(g.geodetic->lon), col(g.geodetic->alt)};
+    std::size_t ignored = 0;
+    for (std::size_t i : order) {
+      if (!g.valid_field.empty() && !(ts->at(i, vcol) >= g.valid_min)) {
+        ++ignored;
+        continue;
+      }
+      gg.t.push_back(ts->timestamp_us[i]);
+      for (std::size_t ci = 0; ci < g.channels.size(); ++ci) {
+        const auto& c = g.channels[ci];
+        double x = c.scale * ts->at(i, channel_col[ci]) + c.offset;
+        if (to_altitude[ci]) x = 44330.77 * (1.0 - std::pow(x / 101325.0, 0.190263));
+        gg.v.push_back(x);
+      }
+      for (std::size_t vi = 0; vi < g.vectors.size(); ++vi) {
+        const auto& v = g.vectors[vi];
+        const auto& vc = vector_col[vi];
+        const double a = v.scale * ts->at(i, vc[0]), b = v.scale * ts->at(i, vc[1]), cc = v.scale * ts->at(i, vc[2]);
+        switch (v.frame) {
+          case VectorFrame::kSame: gg.v.insert(gg.v.end(), {a, b, cc}); break;
+          case VectorFrame::kFluToFrd: gg.v.insert(gg.v.end(), {a, -b, -cc}); break;
+          case VectorFrame::kEnuToNed: gg.v.insert(gg.v.end(), {b, a, -cc}); break;
+        }
+      }
+      if (g.geodetic) {
+        const double deg = M_PI / 180.0;
+        const double lat = g.geodetic->deg_scale * ts->at(i, geo_col[0]) * deg;
+        const double lon = g.geodetic->deg_scale * ts->at(i, geo_col[1]) * deg;
+        const double h = g.geodetic->alt_scale * ts->at(i, geo_col[2]);
+        if (!have_ref && std::isfinite(lat) && std::isfinite(lon) && std::isfinite(h)) {
+          have_ref = true;
+          lat0 = lat, lon0 = lon, h0 = h;
+          // WGS-84 radii of curvature at lat0
+          const double a_e = 6378137.0, e2 = 6.69437999014e-3;
+          const double s = std::sin(lat0), w = std::sqrt(1.0 - e2 * s * s);
+          rn = a_e / w;
+          rm = a_e * (1.0 - e2) / (w * w * w);
+          out.notes.push_back("group '" + g.group + "': NED origin at the first fix lat " + ToChars(lat0 / deg) + " deg, lon " +
+                              ToChars(lon0 / deg) + " deg, alt " + ToChars(h0) + " m");
+        }
+        double dlon = lon - lon0;
+        if (dlon > M_PI) dlon -= 2 * M_PI;
+        if (dlon < -M_PI) dlon += 2 * M_PI;
+        gg.v.insert(gg.v.end(), {(lat - lat0) * (rm + h0), dlon * (rn + h0) * std::cos(lat0), -(h - h0)});
+      }
+    }
+    if (ignored) out.notes.push_back("group '" + g.group + "': " + std::to_string(ignored) + " samples with " + g.valid_field +
+                                     " < " + ToChars(g.valid_min) + " ignored");
+    if (gg.t.empty()) {
+      if (g.optional) {
+        out.notes.push_back("group '" + g.group + "' left out: no valid sample");
+        continue;
+      }
+      throw InputError(origin + ": group '" + g.group + "' (" + topic + ") has no valid sample");
+    }
+    gs.push_back(std::move(gg));
+  }
+  if (gs.empty())
+    throw InputError(origin + ": map '" + map.name + "' (" + map.origin + "): none of its groups has data in this log");
+
+  // Grid.
+  double rate = 0;
+  if (opt.rate_hz) {
+    rate = *opt.rate_hz;
+    if (!(rate > 0) || !std::isfinite(rate)) throw OptionError("--rate must be > 0 Hz");
+  } else {
+    const G* rg = nullptr;
+    for (const auto& g : gs)
+      if (g.spec->group == map.rate_group) rg = &g;
+    if (!rg) rg = &gs.front();
+    if (rg->t.size() < 2 || rg->t.back() == rg->t.front())
+      throw InputError(origin + ": group '" + rg->spec->group + "' has too few samples to derive a rate; pass --rate");
+    const double mean = static_cast<double>(rg->t.size() - 1) / (static_cast<double>(rg->t.back() - rg->t.front()) * 1e-6);
+    rate = NiceRate(mean);
+    out.notes.push_back("rate " + ToChars(rate) + " Hz from the mean rate " + ToChars(mean) + " Hz of group '" + rg->spec->group + "'");
+  }
+  out.rate_hz = rate;
+  double t_first = 0, t_last = std::numeric_limits<double>::infinity();
+  for (const auto& g : gs) {
+    t_first = std::max(t_first, static_cast<double>(g.t.front()));
+    t_last = std::min(t_last, static_cast<double>(g.t.back()));
+  }
+  if (opt.from_s) t_first = std::max(t_first, start_us + *opt.from_s * 1e6);
+  if (opt.to_s) t_last = std::min(t_last, start_us + *opt.to_s * 1e6);
+  if (opt.from_s && opt.to_s && *opt.from_s > *opt.to_s) throw OptionError("--from must not be after --to");
+  if (!(t_last >= t_first))
+    throw InputError(origin + ": no time at which every mapped group has data (groups overlap from t_log " +
+                     ToChars((t_first - start_us) * 1e-6) + " s to " + ToChars((t_last - start_us) * 1e-6) + " s)");
+  const double period_us = 1e6 / rate;
+  const std::size_t n = static_cast<std::size_t>(std::floor((t_last - t_first) / period_us + 1e-9)) + 1;
+  if (n > 200'000'000) throw OptionError("--rate gives " + std::to_string(n) + " rows; too many");
+
+  out.names = {"t", "t_log"};
+  std::vector<std::vector<double>> cols(2, std::vector<double>(n));
+  for (std::size_t k = 0; k < n; ++k) {
+    cols[0][k] = static_cast<double>(k) / rate;
+    cols[1][k] = (t_first + static_cast<double>(k) * period_us - start_us) * 1e-6;
+  }
+  auto tick = [&](std::size_t k) { return t_first + static_cast<double>(k) * period_us; };
+  for (const auto& g : gs) {
+    const std::size_t m = g.names.size();
+    const std::size_t base = cols.size();
+    for (const auto& nm : g.names) out.names.push_back(nm);
+    cols.resize(base + m + (g.spec->flag ? 1 : 0), std::vector<double>(n, kNaN));
+    if (g.spec->flag) out.names.push_back(g.spec->group + "_new");
+    std::size_t j = 0;  // first sample not yet consumed
+    for (std::size_t k = 0; k < n; ++k) {
+      const double tk = tick(k), tprev = tk - period_us;
+      bool fresh = false;
+      while (j < g.t.size() && static_cast<double>(g.t[j]) <= tk) {
+        fresh = fresh || static_cast<double>(g.t[j]) > tprev;
+        ++j;
+      }
+      if (j > 0)
+        for (std::size_t c = 0; c < m; ++c) cols[base + c][k] = g.v[(j - 1) * m + c];
+      if (g.spec->flag) cols[base + m][k] = fresh ? 1.0 : 0.0;
+    }
+  }
+  for (const auto& l : map.labels) {
+    MapState s{l.topics, l.field, l.equals, false};
+    const auto samples = StateSamples(log, s);
+    if (samples.empty()) {
+      out.notes.push_back("label '" + l.name + "' left out: no " + l.topics.front() + "." + l.field + " in the log");
+      continue;
+    }
+    std::optional<std::uint64_t> onset;
+    for (const auto& [t, v] : samples)
+      if (v == l.equals) {
+        onset = t;
+        break;
+      }
+    out.names.push_back(l.name);
+    cols.emplace_back(n);
+    for (std::size_t k = 0; k < n; ++k) cols.back()[k] = onset && static_cast<double>(*onset) <= tick(k) ? 1.0 : 0.0;
+    out.notes.push_back("label '" + l.name + "': " +
+                        (onset ? "onset at t_log " + ToChars((static_cast<double>(*onset) - start_us) * 1e-6) + " s"
+                               : std::string("never set")));
+  }
+  std::uint64_t end_us = 0;
+  const Steps air = AirborneSteps(log, map.airborne, &out.airborne_method, &end_us);
+  out.airborne = SegmentsOf(air, end_us, log.summary.header.start_time_us);
+  out.names.push_back("airborne");
+  cols.emplace_back(n);
+  std::size_t e = 0;
+  bool state = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    while (e < air.ev.size() && static_cast<double>(air.ev[e].first) <= tick(k)) state = air.ev[e++].second;
+    cols.back()[k] = state ? 1.0 : 0.0;
+  }
+  out.columns = std::move(cols);
+  return out;
+}
+
+void WriteImportCsv(const ImportedLog& log, std::ostream& os) {
+  std::string line;
+  for (std::size_t j = 0; j < log.names.size(); ++j) line += (j ? "," : "") + log.names[j];
+  os << line << "\n";
+  const std::size_t n = log.rows();
+  char buf[64];
+  for (std::size_t k = 0; k < n; ++k) {
+    line.clear();
+    for (std::size_t j = 0; j < log.columns.size(); ++j) {
+      if (j) line += ',';
+      const double v = log.columns[j][k];
+      if (std::isnan(v)) {
+        line += "nan";
+        continue;
+      }
+      const auto r = std::to_chars(buf, buf + sizeof buf, v);
+      line.append(buf, r.ptr);
+    }
+    line += '\n';
+    os << line;
+  }
+}
+
+}  // namespace helisim::logs
