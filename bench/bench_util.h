@@ -2,11 +2,11 @@
 // Shared by the benchmarks: a seeded standard-normal stream (Box-Muller on std::mt19937_64, one
 // draw per call, no spare kept, so that every benchmark's data stay what they were) and random
 // matrices from it.
-#include <Eigen/Dense>
-
 #include <cmath>
 #include <cstdint>
 #include <random>
+
+#include <Eigen/Dense>
 
 namespace helisim::bench {
 

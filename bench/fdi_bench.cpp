@@ -3,10 +3,10 @@
 // chi-square model and the generalized scheme (12 observers on an 18-state model), with each detector.
 // Models are random with a stable observer (fixed seed); the data are noise.
 
-#include <benchmark/benchmark.h>
-
 #include <cmath>
 #include <random>
+
+#include <benchmark/benchmark.h>
 
 #include "bench/bench_util.h"
 #include "fdi/monitor.h"

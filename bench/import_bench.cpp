@@ -1,8 +1,8 @@
 // Import of a RflyMAD ULog (2.6 MB) to CSV: the reader alone, and read + map + resample + CSV.
-#include <benchmark/benchmark.h>
-
 #include <filesystem>
 #include <sstream>
+
+#include <benchmark/benchmark.h>
 
 #include "logs/log_import.h"
 #include "logs/ulog.h"

@@ -2,9 +2,9 @@
 // (hover in moderate turbulence, then a collective 3211); the error is the largest deviation of
 // the logged state from a reference flown with Dormand-Prince 5(4) at rtol 1e-12, atol 1e-14.
 // Counters: steps and right-hand-side evaluations per tick, position (m) and attitude (rad) error.
-#include <benchmark/benchmark.h>
-
 #include <cmath>
+
+#include <benchmark/benchmark.h>
 
 #include "sim/log.h"
 #include "sim/run.h"
@@ -76,12 +76,17 @@ void Fly(benchmark::State& state, IntegratorMethod method, const char* table, do
 
 }  // namespace
 
-BENCHMARK_CAPTURE(Fly, erk_bs32_1e-6, IntegratorMethod::kArkodeErk, "", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Fly, erk_bs32_1e-4, IntegratorMethod::kArkodeErk, "", 1e-4, 0.005)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Fly, erk_dp54_1e-6, IntegratorMethod::kArkodeErk, "ARKODE_DORMAND_PRINCE_7_4_5", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Fly, erk_dp54_1e-4, IntegratorMethod::kArkodeErk, "ARKODE_DORMAND_PRINCE_7_4_5", 1e-4, 0.005)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Fly, erk_fixed_z4_5ms, IntegratorMethod::kArkodeErkFixed, "", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Fly, erk_fixed_z4_10ms, IntegratorMethod::kArkodeErkFixed, "", 1e-6, 0.01)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Fly, dirk_1e-6, IntegratorMethod::kArkodeDirk, "", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Fly, cvode_bdf_1e-6, IntegratorMethod::kCvodeBdf, "", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Fly, cvode_adams_1e-6, IntegratorMethod::kCvodeAdams, "", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Fly, erk_bs32_1e - 6, IntegratorMethod::kArkodeErk, "", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Fly, erk_bs32_1e - 4, IntegratorMethod::kArkodeErk, "", 1e-4, 0.005)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Fly, erk_dp54_1e - 6, IntegratorMethod::kArkodeErk, "ARKODE_DORMAND_PRINCE_7_4_5", 1e-6, 0.005)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Fly, erk_dp54_1e - 4, IntegratorMethod::kArkodeErk, "ARKODE_DORMAND_PRINCE_7_4_5", 1e-4, 0.005)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Fly, erk_fixed_z4_5ms, IntegratorMethod::kArkodeErkFixed, "", 1e-6, 0.005)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Fly, erk_fixed_z4_10ms, IntegratorMethod::kArkodeErkFixed, "", 1e-6, 0.01)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Fly, dirk_1e - 6, IntegratorMethod::kArkodeDirk, "", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Fly, cvode_bdf_1e - 6, IntegratorMethod::kCvodeBdf, "", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Fly, cvode_adams_1e - 6, IntegratorMethod::kCvodeAdams, "", 1e-6, 0.005)
+    ->Unit(benchmark::kMillisecond);

@@ -2,11 +2,11 @@
 // under 1 s on one core. Also varies the record length and p, and compares the two least-squares
 // solvers. Data: a random stable 16-state system with process and measurement noise (fixed seed).
 
-#include <benchmark/benchmark.h>
-
 #include <cmath>
 #include <map>
 #include <random>
+
+#include <benchmark/benchmark.h>
 
 #include "bench/bench_util.h"
 #include "fdi/okid.h"
@@ -50,8 +50,8 @@ void BM_Okid(benchmark::State& state) {
     benchmark::DoNotOptimize(r.A.data());
   }
   state.counters["order"] = order;
-  state.counters["samples_per_s"] = benchmark::Counter(static_cast<double>(state.range(0)),
-                                                       benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["samples_per_s"] =
+      benchmark::Counter(static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Okid)
     ->ArgNames({"samples", "p", "dc"})

@@ -15,8 +15,9 @@ namespace {
 
 const std::map<std::string, std::string>& MagnitudeKeys() {
   static const std::map<std::string, std::string> k = {
-      {"stuck", "value"}, {"drift", "offset"},   {"multiplicative", "factor"}, {"noise", "sigma"},
-      {"spikes", "size"}, {"intermittent", "rate"}, {"delay", "delay"}};
+      {"stuck", "value"}, {"drift", "offset"}, {"multiplicative", "factor"},
+      {"noise", "sigma"}, {"spikes", "size"},  {"intermittent", "rate"},
+      {"delay", "delay"}};
   return k;
 }
 
@@ -37,8 +38,7 @@ ParameterDistribution ReadParameter(common::YamlMap& params, const std::string& 
     return p;
   }
   common::YamlMap m = params.Map(key);
-  const std::string dist =
-      m.Choice("dist", "", {"fixed", "uniform", "normal", "log_uniform", "choice", "list"});
+  const std::string dist = m.Choice("dist", "", {"fixed", "uniform", "normal", "log_uniform", "choice", "list"});
   if (dist == "fixed") {
     p.kind = DistributionKind::kFixed;
     p.values.push_back(m.ValueText("value"));
@@ -116,8 +116,7 @@ std::string CellFaults(const std::string& channel, const FaultTypeSpec& t, std::
 std::string NumberText(double v) { return common::FormatDouble(v); }
 
 /// Plans run `sample` of `method` in `cell` (evaluation) or a calibration run.
-RunPlan MakePlan(const Campaign& c, long method, long cell, long replicate, long sample, bool calibration,
-                 long index) {
+RunPlan MakePlan(const Campaign& c, long method, long cell, long replicate, long sample, bool calibration, long index) {
   RunPlan p;
   p.index = index;
   p.calibration = calibration;
@@ -158,7 +157,7 @@ void Validate(Campaign& c) {
           for (const auto& kv : plan.values)
             if (kv.first == par.key_path) v = kv.second;
           throw sim::ScenarioError(par.where + ": parameters." + par.key_path + " = " + v + ": the scenario '" +
-                              c.scenario_file + "' rejects it: " + msg);
+                                   c.scenario_file + "' rejects it: " + msg);
         }
       }
       throw sim::ScenarioError(where + ": " + what + ": the scenario '" + c.scenario_file + "' rejects it: " + msg);
@@ -182,7 +181,8 @@ void Validate(Campaign& c) {
   for (size_t cell = 1; cell < c.cells.size(); ++cell) {
     long index = 0;
     for (size_t k = 0; k < cell; ++k) index += c.cells[k].runs;
-    load(PlanRun(c, index), c.cells[cell].where, "fault cell " + c.cells[cell].channel + " " + c.cells[cell].CaseName());
+    load(PlanRun(c, index), c.cells[cell].where,
+         "fault cell " + c.cells[cell].channel + " " + c.cells[cell].CaseName());
   }
   if (c.calibration.enabled) load(PlanCalibrationRun(c, 0, 0), c.file, "calibration run 0");
   // the extreme values of every distribution
@@ -190,7 +190,8 @@ void Validate(Campaign& c) {
     const long run = par.fault_only() ? first_fault_run : first_run;
     if (run < 0) {
       if (par.fault_only())
-        throw sim::ScenarioError(par.where + ": parameters." + par.key_path + ": a faults[*] value needs a fault matrix");
+        throw sim::ScenarioError(par.where + ": parameters." + par.key_path +
+                                 ": a faults[*] value needs a fault matrix");
       continue;
     }
     std::vector<std::string> extremes;
@@ -221,12 +222,18 @@ void Validate(Campaign& c) {
 
 std::string DistributionKindName(DistributionKind kind) {
   switch (kind) {
-    case DistributionKind::kFixed: return "fixed";
-    case DistributionKind::kUniform: return "uniform";
-    case DistributionKind::kNormal: return "normal";
-    case DistributionKind::kLogUniform: return "log_uniform";
-    case DistributionKind::kChoice: return "choice";
-    case DistributionKind::kList: return "list";
+    case DistributionKind::kFixed:
+      return "fixed";
+    case DistributionKind::kUniform:
+      return "uniform";
+    case DistributionKind::kNormal:
+      return "normal";
+    case DistributionKind::kLogUniform:
+      return "log_uniform";
+    case DistributionKind::kChoice:
+      return "choice";
+    case DistributionKind::kList:
+      return "list";
   }
   return "?";
 }
@@ -262,7 +269,8 @@ std::string SampleParameter(const ParameterDistribution& p, uint64_t campaign_se
     }
     case DistributionKind::kChoice: {
       const size_t n = p.values.size();
-      if (p.weights.empty()) return p.values[std::min(n - 1, static_cast<size_t>(rng.Uniform() * static_cast<double>(n)))];
+      if (p.weights.empty())
+        return p.values[std::min(n - 1, static_cast<size_t>(rng.Uniform() * static_cast<double>(n)))];
       double sum = 0;
       for (double w : p.weights) sum += w;
       const double u = rng.Uniform() * sum;
@@ -328,7 +336,8 @@ Campaign LoadCampaign(const std::string& path) {
       std::set<std::string> labels;
       for (const auto& t : c.types)
         if (!labels.insert(t.label).second)
-          throw sim::ScenarioError(t.where + ": faults.types: label '" + t.label + "' appears twice (give each a label:)");
+          throw sim::ScenarioError(t.where + ": faults.types: label '" + t.label +
+                                   "' appears twice (give each a label:)");
     }
     const long per_cell = f.Integer("runs_per_cell", 1, 1, 100000000);
     for (const auto& ch : c.channels) {
@@ -371,8 +380,8 @@ Campaign LoadCampaign(const std::string& path) {
       if (other.name == meth.name) m.Fail("name", "two methods have this name");
     if (m.Has("bank")) {
       const std::string bank = m.Resolve(m.RequiredString("bank"));
-      meth.overrides.emplace_back("fdi.bank",
-                                  common::FlowText(YAML::Node(std::filesystem::absolute(bank).lexically_normal().string())));
+      meth.overrides.emplace_back(
+          "fdi.bank", common::FlowText(YAML::Node(std::filesystem::absolute(bank).lexically_normal().string())));
     }
     common::YamlMap set = m.Map("set");
     for (const std::string& k : set.Keys()) {
@@ -417,7 +426,7 @@ RunPlan PlanRun(const Campaign& c, long index) {
   const long per = c.runs_per_method();
   if (index < 0 || index >= c.total_runs())
     throw sim::UsageError("run " + std::to_string(index) + " is not in the campaign (runs 0 to " +
-                     std::to_string(c.total_runs() - 1) + ")");
+                          std::to_string(c.total_runs() - 1) + ")");
   const long method = index / per;
   long sample = index % per;
   long cell = 0;
@@ -433,11 +442,13 @@ RunPlan PlanCalibrationRun(const Campaign& c, long method, long index) {
   if (!c.calibration.enabled || index < 0 || index >= c.calibration.runs || method < 0 ||
       method >= static_cast<long>(c.methods.size()))
     throw sim::UsageError("calibration run " + std::to_string(index) + " of method " + std::to_string(method) +
-                     " is not in the campaign");
+                          " is not in the campaign");
   return MakePlan(c, method, 0, index, index, true, index);
 }
 
-sim::Scenario LoadRunScenario(const Campaign& c, const RunPlan& plan) { return sim::LoadScenario(c.scenario_file, plan.overrides); }
+sim::Scenario LoadRunScenario(const Campaign& c, const RunPlan& plan) {
+  return sim::LoadScenario(c.scenario_file, plan.overrides);
+}
 
 std::vector<long> ShareOf(const std::vector<long>& pending, int rank, int size) {
   std::vector<long> out;

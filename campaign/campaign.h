@@ -74,24 +74,24 @@ std::string DistributionKindName(DistributionKind kind);
 
 /// A distribution over one value of the scenario, by key path.
 struct ParameterDistribution {
-  std::string key_path;                ///< e.g. "vehicle.mass", "faults[0].start"
+  std::string key_path;  ///< e.g. "vehicle.mass", "faults[0].start"
   DistributionKind kind = DistributionKind::kFixed;
   double a = 0.0;  ///< uniform, log_uniform: lower bound; normal: mean
   double b = 0.0;  ///< uniform, log_uniform: upper bound; normal: standard deviation
   double lo = -std::numeric_limits<double>::infinity();  ///< normal: truncation (resampled outside)
   double hi = std::numeric_limits<double>::infinity();
-  std::vector<std::string> values;     ///< fixed (one), choice, list: YAML text of each value
-  std::vector<double> weights;         ///< choice: relative weights (empty: equal)
-  std::string where;                   ///< file:line:col of its entry in the campaign file
+  std::vector<std::string> values;  ///< fixed (one), choice, list: YAML text of each value
+  std::vector<double> weights;      ///< choice: relative weights (empty: equal)
+  std::string where;                ///< file:line:col of its entry in the campaign file
   bool fault_only() const { return key_path.rfind("faults", 0) == 0; }
 };
 
 /// One fault type of the matrix, with its magnitudes.
 struct FaultTypeSpec {
-  std::string label;          ///< column and table name ("stuck", "stuck_zero", "drift")
-  std::string type;           ///< the scenario's fault type
-  std::string magnitude_key;  ///< value / offset / factor / sigma / size / delay ("" if none)
-  std::vector<double> magnitudes;   ///< empty: one cell without a magnitude
+  std::string label;               ///< column and table name ("stuck", "stuck_zero", "drift")
+  std::string type;                ///< the scenario's fault type
+  std::string magnitude_key;       ///< value / offset / factor / sigma / size / delay ("" if none)
+  std::vector<double> magnitudes;  ///< empty: one cell without a magnitude
   std::vector<std::pair<std::string, std::string>> fixed;  ///< other keys of the entry (YAML text)
   std::string where;
 };
@@ -102,7 +102,7 @@ struct CampaignCell {
   std::string type_label;  ///< "" for the fault-free cell
   std::optional<double> magnitude;
   long runs = 0;
-  std::string faults_yaml; ///< the override of the scenario's `faults` ("[]" fault-free)
+  std::string faults_yaml;  ///< the override of the scenario's `faults` ("[]" fault-free)
   std::string where;
   bool fault_free() const { return channel.empty(); }
   /// "fault_free", or "<type_label>" / "<type_label>=<magnitude>": the fault case (a table).
@@ -110,7 +110,7 @@ struct CampaignCell {
 };
 
 struct CampaignMethod {
-  std::string name;   ///< "default" when the campaign names no methods
+  std::string name;                                            ///< "default" when the campaign names no methods
   std::vector<std::pair<std::string, std::string>> overrides;  ///< fdi.bank and `set:` (YAML text)
   std::string where;
 };
@@ -131,20 +131,20 @@ struct CampaignOutputs {
 };
 
 struct Campaign {
-  std::string file;            ///< the campaign file
+  std::string file;  ///< the campaign file
   std::string name;
-  std::string scenario_file;   ///< resolved relative to the working directory
+  std::string scenario_file;  ///< resolved relative to the working directory
   uint64_t seed = 1;
   std::optional<double> duration;
   std::vector<ParameterDistribution> parameters;  ///< file order
   std::vector<std::string> channels;              ///< the matrix's channels (file order)
   std::vector<FaultTypeSpec> types;
-  std::vector<CampaignCell> cells;                ///< [0] fault-free (possibly 0 runs), then the matrix
-  std::vector<CampaignMethod> methods;            ///< at least one
+  std::vector<CampaignCell> cells;      ///< [0] fault-free (possibly 0 runs), then the matrix
+  std::vector<CampaignMethod> methods;  ///< at least one
   CalibrationStage calibration;
   CampaignOutputs outputs;
-  std::string resolved_yaml;   ///< the campaign with every default filled in
-  uint64_t fingerprint = 0;    ///< FNV-1a of resolved_yaml and the base scenario's resolved text
+  std::string resolved_yaml;  ///< the campaign with every default filled in
+  uint64_t fingerprint = 0;   ///< FNV-1a of resolved_yaml and the base scenario's resolved text
 
   long runs_per_method() const;
   long total_runs() const { return runs_per_method() * static_cast<long>(methods.size()); }
@@ -152,15 +152,15 @@ struct Campaign {
 
 /// One run of the campaign: everything its scenario is a pure function of.
 struct RunPlan {
-  long index = 0;          ///< run number (evaluation) or calibration run number
+  long index = 0;  ///< run number (evaluation) or calibration run number
   bool calibration = false;
   long method = 0;
-  long cell = 0;           ///< index into Campaign::cells (0 for calibration runs)
-  long replicate = 0;      ///< within the cell
-  long sample = 0;         ///< position within the method: seed and draws
+  long cell = 0;       ///< index into Campaign::cells (0 for calibration runs)
+  long replicate = 0;  ///< within the cell
+  long sample = 0;     ///< position within the method: seed and draws
   uint64_t seed = 0;
   std::vector<std::pair<std::string, std::string>> values;  ///< sampled key path -> YAML text
-  sim::ScenarioOverrides overrides;                              ///< everything LoadScenario gets
+  sim::ScenarioOverrides overrides;                         ///< everything LoadScenario gets
 };
 
 /// Loads and checks a campaign file with the scenario loader's strictness (file:line:col, key

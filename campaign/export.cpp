@@ -1,7 +1,5 @@
 #include "campaign/export.h"
 
-#include <hdf5.h>
-
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -9,10 +7,12 @@
 #include <fstream>
 #include <map>
 
-#include "sensors/measurement.h"
+#include <hdf5.h>
+
 #include "campaign/runner.h"
-#include "sim/errors.h"
 #include "common/yaml.h"
+#include "sensors/measurement.h"
+#include "sim/errors.h"
 
 namespace fs = std::filesystem;
 
@@ -84,12 +84,15 @@ void TrainingCsvWriter::Begin(const std::vector<sim::LogColumn>& columns) {
 void TrainingCsvWriter::Row(const std::vector<double>& values) {
   for (size_t i = 0; i < source_.size(); ++i) {
     if (i) buffer_ += ',';
-    if (source_[i] < 0) buffer_ += '0';
-    else AppendNumber(&buffer_, values[static_cast<size_t>(source_[i])]);
+    if (source_[i] < 0)
+      buffer_ += '0';
+    else
+      AppendNumber(&buffer_, values[static_cast<size_t>(source_[i])]);
   }
   buffer_ += '\n';
   if (buffer_.size() > (1 << 16)) {
-    if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) throw sim::OutputError(path_ + ": write failed");
+    if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
+      throw sim::OutputError(path_ + ": write failed");
     buffer_.clear();
   }
 }
@@ -246,8 +249,10 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
     const std::string& h = header[i];
     bool is_input = false;
     for (const char* u : kInputs) is_input |= h == u;
-    if (is_input) in_idx.push_back(static_cast<int>(i));
-    else if (h.rfind("label_", 0) == 0) label_idx.push_back(static_cast<int>(i));
+    if (is_input)
+      in_idx.push_back(static_cast<int>(i));
+    else if (h.rfind("label_", 0) == 0)
+      label_idx.push_back(static_cast<int>(i));
     else if (h.rfind("res_", 0) == 0) {
       res_idx.push_back(static_cast<int>(i));
       res_names.push_back(h.substr(4));
@@ -336,7 +341,8 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
     if (in) {
       std::string line;
       std::getline(in, line);
-      if (SplitCsvLine(line) != header) throw sim::OutputError(RunCsv(tdir, meta[r].run) + ": its columns differ from the other runs'");
+      if (SplitCsvLine(line) != header)
+        throw sim::OutputError(RunCsv(tdir, meta[r].run) + ": its columns differ from the other runs'");
       hsize_t k = 0;
       std::vector<double> row(header.size());
       while (std::getline(in, line) && k < S) {
@@ -352,7 +358,8 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
           vs[k * C + j] = row[static_cast<size_t>(sens_idx[j])];
           vl[k * C + j] = static_cast<uint8_t>(row[static_cast<size_t>(label_idx[j])] != 0.0);
         }
-        for (hsize_t j = 0; j < G; ++j) vf[k * G + j] = static_cast<uint8_t>(row[static_cast<size_t>(fresh_idx[j])] != 0.0);
+        for (hsize_t j = 0; j < G; ++j)
+          vf[k * G + j] = static_cast<uint8_t>(row[static_cast<size_t>(fresh_idx[j])] != 0.0);
         for (hsize_t j = 0; j < Q; ++j) vr[k * Q + j] = row[static_cast<size_t>(res_idx[j])];
         vm[k] = 1;
         ++k;

@@ -2,9 +2,9 @@
 #include <filesystem>
 #include <memory>
 
-#include "fdi/monitor.h"
 #include "campaign/export.h"
 #include "campaign/runner.h"
+#include "fdi/monitor.h"
 #include "sim/errors.h"
 
 namespace helisim::campaign {
@@ -36,8 +36,10 @@ RunRecord FlyCampaignRun(const Campaign& c, const RunPlan& plan, const RunContex
     }
     const sim::RunResult r = sim::Run(s, opt);
     if (training) {
-      if (r.status == sim::RunStatus::kInterrupted) training->Discard();
-      else training->Commit();
+      if (r.status == sim::RunStatus::kInterrupted)
+        training->Discard();
+      else
+        training->Commit();
     }
     if (ctx.calibrator) *ctx.calibrator = std::move(cal);
     return RecordOf(c, plan, r);

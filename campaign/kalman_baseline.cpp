@@ -30,7 +30,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kSqrt3 = 1.73205080756887729353;
 constexpr int kNx = dynamics::kNumErrorStates;  // 16
 constexpr int kNu = dynamics::kNumInputs;       // 4
-constexpr int kNwind = 6;                        // dv_W (3), dw_B (3)
+constexpr int kNwind = 6;                       // dv_W (3), dw_B (3)
 constexpr int kNdryden = 8;
 // rank tolerance of the observable part: the slow hover modes at 100 Hz make the observability
 // staircase's singular values below ~1e-8 numerical noise
@@ -79,7 +79,8 @@ double IdealMeasurement(const SensorGeometry& g, const dynamics::VehicleParams& 
   const Eigen::Vector3d v_B = x.segment<3>(dynamics::kVelU);
   const Eigen::Vector3d w_B = x.segment<3>(dynamics::kP);
   switch (sensors::GroupOf(c)) {
-    case sensors::kGroupGyro: return (g.M_gyro * (g.R_SB_imu * w_B))[c - sensors::kGyroX];
+    case sensors::kGroupGyro:
+      return (g.M_gyro * (g.R_SB_imu * w_B))[c - sensors::kGyroX];
     case sensors::kGroupAcc: {
       State xdot;
       dynamics::AuxOutputs aux;
@@ -97,9 +98,12 @@ double IdealMeasurement(const SensorGeometry& g, const dynamics::VehicleParams& 
       const Eigen::Vector3d origin = p_W + R_WB * g.r_sonar;
       return (g.z_ground - origin.z()) / R_WB(2, 2);
     }
-    case sensors::kGroupRpm: return x[dynamics::kOmega];
-    case sensors::kGroupBaro: return -(p_W.z() - g.baro_ref_down);
-    default: return 0.0;
+    case sensors::kGroupRpm:
+      return x[dynamics::kOmega];
+    case sensors::kGroupBaro:
+      return -(p_W.z() - g.baro_ref_down);
+    default:
+      return 0.0;
   }
 }
 
@@ -126,9 +130,9 @@ VectorXd ErrorRateAtTrim(const State& x0, const dynamics::Controls& u, const dyn
 // The operating point of a (possibly perturbed) scenario: as sim/run.cpp sets it up.
 struct OperatingPoint {
   dynamics::TrimResult trim;
-  State x0 = State::Zero();         // trim state at the initial position
-  dynamics::Controls u0;            // saturated trim controls
-  dynamics::Wind wind0;             // mean wind (+ gusts at t = 0)
+  State x0 = State::Zero();  // trim state at the initial position
+  dynamics::Controls u0;     // saturated trim controls
+  dynamics::Wind wind0;      // mean wind (+ gusts at t = 0)
   double z_ground = 0.0;
 };
 
@@ -138,8 +142,8 @@ OperatingPoint TrimAt(const sim::Scenario& s, bool perturbed) {
   Eigen::Vector3d normal;
   if (!world.GroundBelow(s.initial.north, s.initial.east, &op.z_ground, &normal)) op.z_ground = 0.0;
   const double sp = s.wind.mean_speed;
-  op.wind0.v_W = Eigen::Vector3d(-sp * std::cos(s.wind.mean_direction), -sp * std::sin(s.wind.mean_direction),
-                                 s.wind.mean_down);
+  op.wind0.v_W =
+      Eigen::Vector3d(-sp * std::cos(s.wind.mean_direction), -sp * std::sin(s.wind.mean_direction), s.wind.mean_down);
   for (const auto& g : s.gusts) op.wind0.v_W += GustVelocity_W(g, 0.0);
   dynamics::TrimRequest req;
   req.heading = s.initial.heading;
@@ -149,7 +153,7 @@ OperatingPoint TrimAt(const sim::Scenario& s, bool perturbed) {
     op.trim = dynamics::Trim(req, s.vehicle, s.environment);
   } catch (const dynamics::TrimError& e) {
     throw sim::SetupError(std::string("Kalman baseline: hover trim failed") +
-                     (perturbed ? " for the vehicle with perturbed parameters" : "") + ": " + e.what());
+                          (perturbed ? " for the vehicle with perturbed parameters" : "") + ": " + e.what());
   }
   op.x0 = op.trim.x;
   op.x0[dynamics::kPosN] = s.initial.north;
@@ -165,7 +169,8 @@ struct OutputJacobian {
   Eigen::RowVectorXd Cx, Du, Dw;
 };
 
-OutputJacobian LinearizeOutput(const SensorGeometry& g, const sim::Scenario& s, const OperatingPoint& op, SensorChannel c) {
+OutputJacobian LinearizeOutput(const SensorGeometry& g, const sim::Scenario& s, const OperatingPoint& op,
+                               SensorChannel c) {
   const auto& veh = s.vehicle;
   const auto& env = s.environment;
   OutputJacobian j;
@@ -386,8 +391,9 @@ std::string KalmanBaselineMethodName(double error_fraction) {
   return buf;
 }
 
-fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sensors::Channel channel, double error_fraction,
-                                             uint64_t error_seed, std::vector<std::string>* state_names) {
+fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sensors::Channel channel,
+                                             double error_fraction, uint64_t error_seed,
+                                             std::vector<std::string>* state_names) {
   CheckErrorFraction(error_fraction);
   if (channel < 0 || channel >= sensors::kNumChannels) throw sim::UsageError("Kalman baseline: channel out of range");
   if (channel == sensors::kSonar) {
@@ -431,9 +437,7 @@ fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sens
   }
 
   // GPS latency: delay line of L - 1 scalars
-  const int latency = group == sensors::kGroupGps
-                          ? static_cast<int>(std::lround(s.sensors.gps.latency / dt))
-                          : 0;
+  const int latency = group == sensors::kGroupGps ? static_cast<int>(std::lround(s.sensors.gps.latency / dt)) : 0;
   const int nd = latency >= 2 ? latency - 1 : 0;
   const int nf = kNx + nw + nd;
 
@@ -480,11 +484,11 @@ fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sens
   const double D = s.duration > 0.0 ? s.duration : 1.0;
   const bool gm_slow = noise.bias_sigma > 0.0 && noise.bias_tau > D;
   const bool has_gm = noise.bias_sigma > 0.0 && !gm_slow;
-  double rw_intensity = noise.random_walk * noise.random_walk +
-                        noise.turn_on_bias_sigma * noise.turn_on_bias_sigma / D;  // unit^2 / s
+  double rw_intensity =
+      noise.random_walk * noise.random_walk + noise.turn_on_bias_sigma * noise.turn_on_bias_sigma / D;  // unit^2 / s
   if (gm_slow) {
-    rw_intensity += 2.0 * noise.bias_sigma * noise.bias_sigma / noise.bias_tau +
-                    noise.bias_sigma * noise.bias_sigma / D;
+    rw_intensity +=
+        2.0 * noise.bias_sigma * noise.bias_sigma / noise.bias_tau + noise.bias_sigma * noise.bias_sigma / D;
   }
   const double rw_var = rw_intensity * period;
   const bool has_rw = rw_var > 0.0;
@@ -516,13 +520,13 @@ fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sens
     sys.Q(k, k) = rw_var;
     sys.C(0, k) = 1.0;
   }
-  sys.R = MatrixXd::Constant(1, 1, noise.noise_density * noise.noise_density / period +
-                                       noise.noise_sigma * noise.noise_sigma +
-                                       noise.resolution * noise.resolution / 12.0);
+  sys.R = MatrixXd::Constant(1, 1,
+                             noise.noise_density * noise.noise_density / period +
+                                 noise.noise_sigma * noise.noise_sigma + noise.resolution * noise.resolution / 12.0);
   std::vector<std::string> names = lin.state_names;
   if (turb) {
-    for (const char* w : {"dryden_u", "dryden_v1", "dryden_v2", "dryden_vr", "dryden_w1", "dryden_w2", "dryden_wq",
-                          "dryden_p"}) {
+    for (const char* w :
+         {"dryden_u", "dryden_v1", "dryden_v2", "dryden_vr", "dryden_w1", "dryden_w2", "dryden_wq", "dryden_p"}) {
       names.push_back(w);
     }
   }
@@ -557,7 +561,8 @@ fdi::Bank KalmanBaselineBank(const sim::Scenario& s, const std::vector<std::stri
   }
   fdi::Bank bank;
   for (SensorChannel c : channels) {
-    const fdi::LinearGaussianSystem sys = RemoveUnobservableUnitModes(LinearSensorSystem(s, c, error_fraction, error_seed));
+    const fdi::LinearGaussianSystem sys =
+        RemoveUnobservableUnitModes(LinearSensorSystem(s, c, error_fraction, error_seed));
     fdi::StateSpaceModel m = fdi::KalmanPredictorModel(sys, kObservabilityTol);
     m.method = KalmanBaselineMethodName(error_fraction);
     bank.models.push_back(std::move(m));

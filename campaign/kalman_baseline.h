@@ -103,9 +103,8 @@ sim::Scenario PerturbedScenario(const sim::Scenario& s, double error_fraction, u
 /// dryden_vr, dryden_w1, dryden_w2, dryden_wq, dryden_p, gps_delay_<i>, bias_gm, bias_rw.
 /// Throws SetupError if the (perturbed) vehicle cannot be trimmed (with the reason), UsageError for
 /// the sonar channel or a bad error_fraction.
-fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& s, sensors::Channel channel,
-                                             double error_fraction, uint64_t error_seed,
-                                             std::vector<std::string>* state_names = nullptr);
+fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& s, sensors::Channel channel, double error_fraction,
+                                             uint64_t error_seed, std::vector<std::string>* state_names = nullptr);
 
 /// Removes the modes of `system` with a real eigenvalue within 1e-6 of 1 whose eigenvector v
 /// (unit norm) gives |C v| <= tol |C|: the neutral modes a channel cannot see. The main one is the
@@ -114,18 +113,17 @@ fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& s, sensors::Ch
 /// invisible to gyros and accelerometers, seen at 1e-9 by finite-difference noise). span{v} is
 /// invariant and in ker C, so the quotient z = T' x (T: orthonormal complement of v) is exact:
 /// A_r = T' A T, B_r = T' B, C_r = C T, Q_r = T' Q T. Repeats until none is left.
-fdi::LinearGaussianSystem RemoveUnobservableUnitModes(const fdi::LinearGaussianSystem& system,
-                                                      double tol = 1e-6);
+fdi::LinearGaussianSystem RemoveUnobservableUnitModes(const fdi::LinearGaussianSystem& system, double tol = 1e-6);
 
 /// "kalman" for error_fraction = 0, else "kalman_error_<100 e>" (e.g. "kalman_error_20").
 std::string KalmanBaselineMethodName(double error_fraction);
 
 /// One fdi::KalmanPredictorModel(RemoveUnobservableUnitModes(LinearSensorSystem(s, c, e, seed)),
 /// tol = 1e-7) per channel name in `outputs` (in that order; the rank tolerance 1e-7 because at
-/// 100 Hz the observability staircase's singular values below ~1e-8 are numerical noise), model.method = KalmanBaselineMethodName(e), dt = the channel's period.
-/// Throws UsageError for an unknown channel name or an empty list (the message lists the known
-/// names), and what LinearSensorSystem and KalmanPredictorModel throw.
-fdi::Bank KalmanBaselineBank(const sim::Scenario& s, const std::vector<std::string>& outputs,
-                             double error_fraction, uint64_t error_seed);
+/// 100 Hz the observability staircase's singular values below ~1e-8 are numerical noise), model.method =
+/// KalmanBaselineMethodName(e), dt = the channel's period. Throws UsageError for an unknown channel name or an empty
+/// list (the message lists the known names), and what LinearSensorSystem and KalmanPredictorModel throw.
+fdi::Bank KalmanBaselineBank(const sim::Scenario& s, const std::vector<std::string>& outputs, double error_fraction,
+                             uint64_t error_seed);
 
 }  // namespace helisim::campaign

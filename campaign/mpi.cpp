@@ -1,8 +1,8 @@
 #include "campaign/mpi.h"
 
-#include <mpi.h>
-
 #include <cstdlib>
+
+#include <mpi.h>
 
 #include "sim/errors.h"
 

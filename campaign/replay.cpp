@@ -1,11 +1,10 @@
 #include "campaign/replay.h"
 
-#include "logs/errors.h"
-
 #include <chrono>
 #include <cmath>
 
 #include "fdi/errors.h"
+#include "logs/errors.h"
 #include "sim/errors.h"
 #include "sim/fdi_outcome.h"
 
@@ -46,12 +45,12 @@ LogFdiResult RunFdiOnLog(const logs::LogTable& log, const fdi::Bank& bank, const
   for (size_t i = 0; i < o.inject.size(); ++i)
     for (sensors::Channel c : sensors::ResolveTarget(o.inject[i].target))
       if (!log.Has(sensors::ChannelName(c)))
-        throw sim::ScenarioError(log.origin() + ": faults[" + std::to_string(i) + "] targets " + sensors::ChannelName(c) +
-                            ", which the log does not record");
+        throw sim::ScenarioError(log.origin() + ": faults[" + std::to_string(i) + "] targets " +
+                                 sensors::ChannelName(c) + ", which the log does not record");
   std::vector<std::string> present_names;
   for (int c : present) present_names.push_back(sensors::ChannelName(static_cast<sensors::Channel>(c)));
   const Eigen::MatrixXd Y = log.Columns(present_names, rows);  // NaN in a recorded channel is an error here
-  std::vector<int> out_index;  // monitor output j -> row of Y
+  std::vector<int> out_index;                                  // monitor output j -> row of Y
   for (const auto& name : monitor.output_names()) {
     int r = -1;
     for (size_t i = 0; i < present_names.size(); ++i)
@@ -73,10 +72,12 @@ LogFdiResult RunFdiOnLog(const logs::LogTable& log, const fdi::Bank& bank, const
   const std::vector<int> faulty = sim::FaultyChannels(o.inject);
   const bool stat_cols = cfg.detector.type != fdi::DetectorType::kThreshold;
   std::vector<sim::LogColumn> cols = {{"t", "s", "time of the sample (the log's t)"}};
-  for (const auto& n : monitor.input_names()) cols.push_back({n, "", "input in force when the row's samples were taken"});
+  for (const auto& n : monitor.input_names())
+    cols.push_back({n, "", "input in force when the row's samples were taken"});
   for (const auto& n : present_names) cols.push_back({n, "", "recorded channel, after the injected faults"});
   for (int c : faulty)
-    cols.push_back({std::string("fault_") + sensors::ChannelName(static_cast<sensors::Channel>(c)), "0/1", "injected fault active"});
+    cols.push_back({std::string("fault_") + sensors::ChannelName(static_cast<sensors::Channel>(c)), "0/1",
+                    "injected fault active"});
   sim::AppendFdiLogColumns(res.residual_channels, stat_cols, &cols);
   if (o.log) o.log->Begin(cols);
   std::vector<double> row(cols.size());
@@ -104,7 +105,7 @@ LogFdiResult RunFdiOnLog(const logs::LogTable& log, const fdi::Bank& bank, const
       for (size_t j = 0; j < out_index.size(); ++j)
         if (!std::isfinite(y[static_cast<Eigen::Index>(j)]))
           throw logs::NonFiniteError(log.origin() + ":" + std::to_string(log.LineOf(rows.begin + k)) + ": column " +
-                                    monitor.output_names()[j] + " is not finite after the injected faults");
+                                     monitor.output_names()[j] + " is not finite after the injected faults");
     }
     monitor.Step(U.col(k), y, env);
     if (o.calibrator) o.calibrator->Add(monitor.persistent_statistic(), monitor.residual());
@@ -125,7 +126,8 @@ LogFdiResult RunFdiOnLog(const logs::LogTable& log, const fdi::Bank& bank, const
   if (o.log) o.log->End();
   if (o.calibrator) o.calibrator->EndRun();
   for (const auto& e : injector.events()) res.events.push_back({e.t, e.kind, e.channel, e.detail});
-  std::stable_sort(res.events.begin(), res.events.end(), [](const sim::RunEvent& a, const sim::RunEvent& b) { return a.t < b.t; });
+  std::stable_sort(res.events.begin(), res.events.end(),
+                   [](const sim::RunEvent& a, const sim::RunEvent& b) { return a.t < b.t; });
   trace.Outcomes(o.inject, res.t_first, res.dt, res.t_last, &res.faults, &res.false_alarms);
   return res;
 }

@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "fdi/calibrate.h"
-#include "logs/log_table.h"
 #include "fdi/monitor.h"
+#include "logs/log_table.h"
 #include "sensors/faults.h"
 #include "sim/log.h"
 #include "sim/run.h"
@@ -27,10 +27,10 @@
 namespace helisim::campaign {
 
 struct LogFdiOptions {
-  std::vector<sensors::FaultSpec> inject;    ///< faults to reproduce in the recorded channels
-  uint64_t seed = 1;                         ///< the injector's master seed (noise and spike faults)
-  std::optional<double> from_s, to_s;        ///< rows of the log used (its column t)
-  sim::LogSink* log = nullptr;                    ///< output rows (inputs, channels after injection, labels, res_/stat_/alarm_)
+  std::vector<sensors::FaultSpec> inject;  ///< faults to reproduce in the recorded channels
+  uint64_t seed = 1;                       ///< the injector's master seed (noise and spike faults)
+  std::optional<double> from_s, to_s;      ///< rows of the log used (its column t)
+  sim::LogSink* log = nullptr;  ///< output rows (inputs, channels after injection, labels, res_/stat_/alarm_)
   fdi::ThresholdCalibrator* calibrator = nullptr;  ///< fed every sample (fault-free calibration)
 };
 
@@ -40,10 +40,10 @@ struct LogFdiResult {
   double dt = 0.0;                     ///< s
   std::string envelope_source;         ///< "navigation estimate", "true state" or "none (...)"
   std::vector<std::string> residual_channels;
-  std::vector<sim::RunEvent> events;        ///< fault onsets/ends, warnings, alarms, ... in time order
+  std::vector<sim::RunEvent> events;  ///< fault onsets/ends, warnings, alarms, ... in time order
   std::vector<sim::FaultOutcome> faults;
   std::vector<sim::ChannelFalseAlarms> false_alarms;
-  double wall_s = 0.0;                 ///< s spent in the monitor
+  double wall_s = 0.0;  ///< s spent in the monitor
 };
 
 /// Runs the monitor over the log. Throws fdi::InputError (missing column, NaN in a used column,

@@ -1,7 +1,5 @@
 #include "campaign/report.h"
 
-#include "common/file.h"
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -9,6 +7,7 @@
 #include <sstream>
 
 #include "campaign/runner.h"
+#include "common/file.h"
 #include "sim/errors.h"
 #include "sim/summary.h"
 
@@ -89,8 +88,10 @@ double ChiSquareQuantile(double p, double k) {
   while (GammaP(k / 2.0, hi / 2.0) < p) hi *= 2.0;
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
-    if (GammaP(k / 2.0, mid / 2.0) < p) lo = mid;
-    else hi = mid;
+    if (GammaP(k / 2.0, mid / 2.0) < p)
+      lo = mid;
+    else
+      hi = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -180,7 +181,8 @@ CampaignReport BuildCampaignReport(const Campaign& c, const std::string& dir,
   if (!in) throw sim::ScenarioError(dir + "/runs.csv: cannot open");
   std::string line;
   std::getline(in, line);
-  if (line + "\n" != RunsCsvHeader(c)) throw sim::ScenarioError(dir + "/runs.csv: its header differs from this campaign's");
+  if (line + "\n" != RunsCsvHeader(c))
+    throw sim::ScenarioError(dir + "/runs.csv: its header differs from this campaign's");
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     const RunRecord r = ParseRunRow(c, line);
@@ -213,7 +215,8 @@ CampaignReport BuildCampaignReport(const Campaign& c, const std::string& dir,
       continue;
     }
     const auto it = cell_index.find({r.method, r.fault_case + "/" + r.fault_channel});
-    if (it == cell_index.end()) throw sim::ScenarioError(dir + "/runs.csv: run " + std::to_string(r.run) + " names no cell of the campaign");
+    if (it == cell_index.end())
+      throw sim::ScenarioError(dir + "/runs.csv: run " + std::to_string(r.run) + " names no cell of the campaign");
     CellAggregate& a = rep.cells[it->second];
     ++a.runs;
     if (failed) {
@@ -233,10 +236,11 @@ CampaignReport BuildCampaignReport(const Campaign& c, const std::string& dir,
 
 void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std::string& dir) {
   std::string md = "# Campaign " + c.name + ": " + std::to_string(rep.runs) + " runs\n\n";
-  md += "Built from runs.csv. Detection time: s from the fault onset to the first alarm on the faulty channel "
-        "(mean and sample standard deviation over the detected runs). Undetected: flown runs without that alarm. "
-        "False alarms: alarms on channels without an active fault, summed over the runs of the column. "
-        "Failed: runs that could not be flown (status error).\n\n";
+  md +=
+      "Built from runs.csv. Detection time: s from the fault onset to the first alarm on the faulty channel "
+      "(mean and sample standard deviation over the detected runs). Undetected: flown runs without that alarm. "
+      "False alarms: alarms on channels without an active fault, summed over the runs of the column. "
+      "Failed: runs that could not be flown (status error).\n\n";
   std::string csv =
       "method,case,channel,runs,failed,detected,undetected,misisolated,mean_detection_time_s,std_detection_time_s,"
       "min_detection_time_s,max_detection_time_s,false_alarms\n";
@@ -244,7 +248,8 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
   // per method and fault case: the seed paper's Tables 1-4
   std::vector<std::string> cases;
   for (size_t k = 1; k < c.cells.size(); ++k)
-    if (std::find(cases.begin(), cases.end(), c.cells[k].CaseName()) == cases.end()) cases.push_back(c.cells[k].CaseName());
+    if (std::find(cases.begin(), cases.end(), c.cells[k].CaseName()) == cases.end())
+      cases.push_back(c.cells[k].CaseName());
   int table = 0;
   for (const auto& m : c.methods) {
     for (const auto& cs : cases) {
@@ -281,9 +286,10 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
         }
         csv += m.name + "," + cs + "," + a->channel + "," + std::to_string(a->runs) + "," + std::to_string(a->failed) +
                "," + std::to_string(a->detected) + "," + std::to_string(a->undetected()) + "," +
-               std::to_string(a->misisolated) + "," + (a->times.empty() ? "" : common::FormatDouble(a->mean_time())) + "," +
-               (a->times.empty() ? "" : common::FormatDouble(a->std_time())) + "," + (a->times.empty() ? "" : common::FormatDouble(mn)) +
-               "," + (a->times.empty() ? "" : common::FormatDouble(mx)) + "," + std::to_string(a->false_alarms) + "\n";
+               std::to_string(a->misisolated) + "," + (a->times.empty() ? "" : common::FormatDouble(a->mean_time())) +
+               "," + (a->times.empty() ? "" : common::FormatDouble(a->std_time())) + "," +
+               (a->times.empty() ? "" : common::FormatDouble(mn)) + "," +
+               (a->times.empty() ? "" : common::FormatDouble(mx)) + "," + std::to_string(a->false_alarms) + "\n";
       }
     }
   }
@@ -314,12 +320,15 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
   std::string fa_csv = "method,channel,runs,hours,false_alarms,rate_per_hour,rate_lo_95,rate_hi_95,threshold\n";
   if (!rep.false_alarms.empty()) {
     for (const auto& m : c.methods) {
-      md += "## False alarms on fault-free runs (" + m.name + ")\n\n| Channel | Runs | Hours | False alarms | Rate (1/h) | 95 % interval (1/h) |";
-      md += c.calibration.enabled ? " Target (1/h) |\n|---|---:|---:|---:|---:|---:|---:|\n" : "\n|---|---:|---:|---:|---:|---:|\n";
+      md += "## False alarms on fault-free runs (" + m.name +
+            ")\n\n| Channel | Runs | Hours | False alarms | Rate (1/h) | 95 % interval (1/h) |";
+      md += c.calibration.enabled ? " Target (1/h) |\n|---|---:|---:|---:|---:|---:|---:|\n"
+                                  : "\n|---|---:|---:|---:|---:|---:|\n";
       for (const auto& f : rep.false_alarms) {
         if (f.method != m.name) continue;
-        md += "| " + f.channel + " | " + std::to_string(f.runs) + " | " + Num(f.hours, 3) + " | " + std::to_string(f.alarms) +
-              " | " + Num(f.rate(), 3) + " | " + Num(f.rate_lo(), 3) + " - " + Num(f.rate_hi(), 3) + " |" +
+        md += "| " + f.channel + " | " + std::to_string(f.runs) + " | " + Num(f.hours, 3) + " | " +
+              std::to_string(f.alarms) + " | " + Num(f.rate(), 3) + " | " + Num(f.rate_lo(), 3) + " - " +
+              Num(f.rate_hi(), 3) + " |" +
               (c.calibration.enabled ? " " + Num(c.calibration.false_alarms_per_hour, 3) + " |" : "") + "\n";
       }
       md += "\n";
@@ -329,9 +338,10 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
         if (f.method != c.methods[mi].name) continue;
         const auto& th = rep.thresholds[mi];
         const auto it = th.find(f.channel);
-        fa_csv += f.method + "," + f.channel + "," + std::to_string(f.runs) + "," + common::FormatDouble(f.hours) + "," +
-                  std::to_string(f.alarms) + "," + common::FormatDouble(f.rate()) + "," + common::FormatDouble(f.rate_lo()) + "," +
-                  common::FormatDouble(f.rate_hi()) + "," + (it == th.end() ? "" : common::FormatDouble(it->second)) + "\n";
+        fa_csv += f.method + "," + f.channel + "," + std::to_string(f.runs) + "," + common::FormatDouble(f.hours) +
+                  "," + std::to_string(f.alarms) + "," + common::FormatDouble(f.rate()) + "," +
+                  common::FormatDouble(f.rate_lo()) + "," + common::FormatDouble(f.rate_hi()) + "," +
+                  (it == th.end() ? "" : common::FormatDouble(it->second)) + "\n";
       }
   }
   // detection probability against magnitude; minimum detectable fault
@@ -339,7 +349,9 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
   for (const auto& m : c.methods) {
     bool any_mag = false;
     for (const auto& t : c.types) any_mag |= t.magnitudes.size() > 0;
-    if (any_mag) md += "## Minimum detectable fault (" + m.name + "): the magnitude nearest to no fault detected in >= 90 % of runs\n\n";
+    if (any_mag)
+      md += "## Minimum detectable fault (" + m.name +
+            "): the magnitude nearest to no fault detected in >= 90 % of runs\n\n";
     std::string mdf;
     for (const auto& t : c.types) {
       if (t.magnitudes.empty()) continue;
@@ -361,8 +373,8 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
           const auto ci = WilsonInterval(a.detected, n);
           const double p = n > 0 ? static_cast<double>(a.detected) / static_cast<double>(n) : 0.0;
           dp += m.name + "," + t.label + "," + ch + "," + a.magnitude + "," + std::to_string(n) + "," +
-                std::to_string(a.detected) + "," + common::FormatDouble(p) + "," + common::FormatDouble(ci.first) + "," +
-                common::FormatDouble(ci.second) + "\n";
+                std::to_string(a.detected) + "," + common::FormatDouble(p) + "," + common::FormatDouble(ci.first) +
+                "," + common::FormatDouble(ci.second) + "\n";
           const double mag = std::stod(a.magnitude);
           const double neutral = Neutral(TypeOfLabel(c, t.label));
           if (n > 0 && p >= 0.9 && (std::isnan(best) || std::abs(mag - neutral) < std::abs(best - neutral))) best = mag;
@@ -401,11 +413,12 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
   common::WriteFileAtomic(dir + "/detection_times.csv", hist);
 }
 
-void WriteCampaignSummary(const Campaign& c, const CampaignReport& rep, const std::string& extra, const std::string& dir) {
-  std::string j = "{\n  \"format_version\": 1,\n  \"campaign\": " + common::JsonString(c.name) +
-                  ",\n  \"file\": " + common::JsonString(c.file) + ",\n  \"scenario\": " + common::JsonString(c.scenario_file) +
-                  ",\n  \"seed\": " + std::to_string(c.seed) + ",\n  \"runs\": " + std::to_string(rep.runs) +
-                  ",\n  \"methods\": [";
+void WriteCampaignSummary(const Campaign& c, const CampaignReport& rep, const std::string& extra,
+                          const std::string& dir) {
+  std::string j =
+      "{\n  \"format_version\": 1,\n  \"campaign\": " + common::JsonString(c.name) +
+      ",\n  \"file\": " + common::JsonString(c.file) + ",\n  \"scenario\": " + common::JsonString(c.scenario_file) +
+      ",\n  \"seed\": " + std::to_string(c.seed) + ",\n  \"runs\": " + std::to_string(rep.runs) + ",\n  \"methods\": [";
   for (size_t m = 0; m < c.methods.size(); ++m) j += (m ? ", " : "") + common::JsonString(c.methods[m].name);
   j += "],\n  \"status\": {";
   bool first = true;
@@ -436,7 +449,8 @@ void WriteCampaignSummary(const Campaign& c, const CampaignReport& rep, const st
     hours += f.hours;
   }
   j += "},\n  \"fault_runs\": " + std::to_string(fault_runs) + ",\n  \"detected\": " + std::to_string(detected) +
-       ",\n  \"failed_fault_runs\": " + std::to_string(failed) + ",\n  \"fault_free_false_alarms\": " + std::to_string(fa) +
+       ",\n  \"failed_fault_runs\": " + std::to_string(failed) +
+       ",\n  \"fault_free_false_alarms\": " + std::to_string(fa) +
        ",\n  \"fault_free_channel_hours\": " + common::FormatDouble(hours);
   if (!extra.empty()) j += ",\n" + extra;
   j += "\n}\n";

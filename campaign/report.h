@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "fdi/monitor.h"
 #include "campaign/campaign.h"
+#include "fdi/monitor.h"
 
 namespace helisim::campaign {
 
@@ -50,8 +50,8 @@ struct FalseAlarmAggregate {
 struct CampaignReport {
   long runs = 0;
   std::map<std::string, long> status_counts;
-  std::vector<CellAggregate> cells;              ///< method, then cell order of the campaign
-  std::vector<FalseAlarmAggregate> false_alarms; ///< method, then residual channel (first-seen order)
+  std::vector<CellAggregate> cells;               ///< method, then cell order of the campaign
+  std::vector<FalseAlarmAggregate> false_alarms;  ///< method, then residual channel (first-seen order)
   /// per method: channel -> calibrated threshold (empty without calibration)
   std::vector<std::map<std::string, double>> thresholds;
 };

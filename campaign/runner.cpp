@@ -1,9 +1,5 @@
 #include "campaign/runner.h"
 
-#include "common/file.h"
-
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cinttypes>
@@ -15,6 +11,9 @@
 #include <mutex>
 #include <thread>
 
+#include <unistd.h>
+
+#include "common/file.h"
 #include "sensors/rng.h"
 #include "sim/errors.h"
 #include "sim/summary.h"
@@ -184,8 +183,10 @@ std::vector<double> CalibrateShare(const Campaign& c, long method, const std::ve
         if (on_run) on_run("calibration run " + std::to_string(o.first));
         for (; next_merge < pending.size() && done[next_merge]; ++next_merge) {
           if (!pending[next_merge]) continue;
-          if (!merged) merged = std::move(pending[next_merge]);
-          else merged->Merge(*pending[next_merge]);
+          if (!merged)
+            merged = std::move(pending[next_merge]);
+          else
+            merged->Merge(*pending[next_merge]);
           pending[next_merge].reset();
         }
       },
@@ -244,9 +245,9 @@ std::string FormatRunRow(const RunRecord& r) {
                   CsvField(r.magnitude);
   for (const auto& v : r.values) s += "," + CsvField(v);
   s += "," + CsvField(r.status) + "," + CsvField(r.status_reason) + "," + common::FormatDouble(r.duration_flown) + "," +
-       (r.detected ? "1" : "0") + "," + common::FormatDouble(r.detection_time_s) + "," + CsvField(r.isolated_channel) + "," +
-       common::FormatDouble(r.peak_statistic) + "," + std::to_string(r.false_alarms) + "," + CsvField(r.false_alarm_detail) +
-       "\n";
+       (r.detected ? "1" : "0") + "," + common::FormatDouble(r.detection_time_s) + "," + CsvField(r.isolated_channel) +
+       "," + common::FormatDouble(r.peak_statistic) + "," + std::to_string(r.false_alarms) + "," +
+       CsvField(r.false_alarm_detail) + "\n";
   return s;
 }
 
@@ -255,7 +256,7 @@ RunRecord ParseRunRow(const Campaign& c, const std::string& line) {
   const size_t np = c.parameters.size();
   if (f.size() != kFixedColumns + np + kTailColumns)
     throw sim::ScenarioError("runs.csv: a row has " + std::to_string(f.size()) + " fields, expected " +
-                        std::to_string(kFixedColumns + np + kTailColumns) + ": " + line.substr(0, 80));
+                             std::to_string(kFixedColumns + np + kTailColumns) + ": " + line.substr(0, 80));
   RunRecord r;
   try {
     r.run = std::stol(f[0]);
@@ -406,7 +407,8 @@ std::vector<std::vector<fdi::ChannelThreshold>> CalibrateInMemory(const Campaign
   for (long i = 0; i < c.calibration.runs; ++i) all.push_back(i);
   for (size_t m = 0; m < c.methods.size(); ++m) {
     const std::vector<double> v = CalibrateShare(c, static_cast<long>(m), all, jobs, fly, nullptr, nullptr);
-    if (v.empty()) throw sim::SetupError("calibration of method " + c.methods[m].name + ": no calibration run completed");
+    if (v.empty())
+      throw sim::SetupError("calibration of method " + c.methods[m].name + ": no calibration run completed");
     out[m] = fdi::ThresholdCalibrator::Thresholds(fdi::ThresholdCalibrator::Deserialize(v).Calibrate(CalOptions(c)));
   }
   return out;
@@ -485,8 +487,10 @@ CampaignRunSummary RunCampaign(const Campaign& c, const CampaignRunOptions& opt)
             for (const auto& p : parts) {
               if (p.empty()) continue;
               auto cal = fdi::ThresholdCalibrator::Deserialize(p);
-              if (!merged) merged = std::make_unique<fdi::ThresholdCalibrator>(std::move(cal));
-              else merged->Merge(cal);
+              if (!merged)
+                merged = std::make_unique<fdi::ThresholdCalibrator>(std::move(cal));
+              else
+                merged->Merge(cal);
             }
             ser = merged ? merged->Serialize() : std::vector<double>{};
           }
@@ -496,7 +500,8 @@ CampaignRunSummary RunCampaign(const Campaign& c, const CampaignRunOptions& opt)
         if (rank == 0 && !ser.empty()) WriteCalibrationFile(c, path, ser);
       }
       if (opt.comm) opt.comm->Broadcast(&ser);
-      if (ser.empty()) throw sim::SetupError("calibration of method " + c.methods[m].name + ": no calibration run completed");
+      if (ser.empty())
+        throw sim::SetupError("calibration of method " + c.methods[m].name + ": no calibration run completed");
       const fdi::CalibrationReport rep = fdi::ThresholdCalibrator::Deserialize(ser).Calibrate(CalOptions(c));
       sum.calibration.push_back(rep);
       sum.thresholds[m] = fdi::ThresholdCalibrator::Thresholds(rep);
@@ -527,7 +532,8 @@ CampaignRunSummary RunCampaign(const Campaign& c, const CampaignRunOptions& opt)
         if (line_no == 1 && line != JournalFirstLine(c) + "\n") {
           std::free(buf);
           std::fclose(in);
-          throw sim::UsageError(jpath + ": written by another campaign or scenario (fingerprint or size differs); use a new --out");
+          throw sim::UsageError(
+              jpath + ": written by another campaign or scenario (fingerprint or size differs); use a new --out");
         }
         if (line_no == 2 && line != header) {
           std::free(buf);
@@ -558,8 +564,10 @@ CampaignRunSummary RunCampaign(const Campaign& c, const CampaignRunOptions& opt)
       if (!journal) throw sim::OutputError(jpath + ": cannot append");
     }
     for (long r = 0; r < sum.total; ++r)
-      if (done[static_cast<size_t>(r)]) ++sum.resumed;
-      else pending.push_back(r);
+      if (done[static_cast<size_t>(r)])
+        ++sum.resumed;
+      else
+        pending.push_back(r);
   }
   if (opt.comm) opt.comm->Broadcast(&pending);
   prog.stage = "runs";
@@ -584,7 +592,8 @@ CampaignRunSummary RunCampaign(const Campaign& c, const CampaignRunOptions& opt)
     std::string row;
     bool d = false;
     while (opt.comm->Poll(&row, &d)) {
-      if (d) ++others_done;
+      if (d)
+        ++others_done;
       else {
         append(row);
         ++prog.this_session;

@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "fdi/calibrate.h"
 #include "campaign/campaign.h"
+#include "fdi/calibrate.h"
 #include "sim/run.h"
 
 namespace helisim::campaign {
@@ -31,19 +31,19 @@ struct RunRecord {
   long run = 0;
   uint64_t seed = 0;
   std::string method;
-  std::string fault_case;       ///< CampaignCell::CaseName()
-  std::string fault_channel;    ///< "" fault-free
-  std::string fault_type;       ///< type label ("" fault-free)
-  std::string magnitude;        ///< "" when the cell has none
+  std::string fault_case;           ///< CampaignCell::CaseName()
+  std::string fault_channel;        ///< "" fault-free
+  std::string fault_type;           ///< type label ("" fault-free)
+  std::string magnitude;            ///< "" when the cell has none
   std::vector<std::string> values;  ///< one per Campaign::parameters ("" where it does not apply)
-  std::string status;           ///< RunStatusName, or "error" (set-up failed, exception)
+  std::string status;               ///< RunStatusName, or "error" (set-up failed, exception)
   std::string status_reason;
-  double duration_flown = 0.0;  ///< s
-  bool detected = false;        ///< an alarm on the faulty channel while the fault was active
-  double detection_time_s = -1; ///< s from onset to that alarm (-1: none)
-  std::string isolated_channel; ///< residual channel of the first alarm during the fault ("" none)
-  double peak_statistic = 0.0;  ///< max persistent statistic of the faulty channel during the fault
-  long false_alarms = 0;        ///< alarms on channels without an active fault
+  double duration_flown = 0.0;     ///< s
+  bool detected = false;           ///< an alarm on the faulty channel while the fault was active
+  double detection_time_s = -1;    ///< s from onset to that alarm (-1: none)
+  std::string isolated_channel;    ///< residual channel of the first alarm during the fault ("" none)
+  double peak_statistic = 0.0;     ///< max persistent statistic of the faulty channel during the fault
+  long false_alarms = 0;           ///< alarms on channels without an active fault
   std::string false_alarm_detail;  ///< "channel:count:peak_statistic;..." per residual channel
 };
 
@@ -110,11 +110,11 @@ class CampaignComm {
 };
 
 struct CampaignProgress {
-  long done = 0;       ///< runs finished (this session and before)
+  long done = 0;  ///< runs finished (this session and before)
   long total = 0;
   long this_session = 0;
   double elapsed_s = 0.0;
-  std::string stage;   ///< "calibration <method>" or "runs"
+  std::string stage;  ///< "calibration <method>" or "runs"
   std::string last_status;
 };
 
@@ -122,23 +122,23 @@ struct CampaignRunOptions {
   std::string out_dir;
   int jobs = 1;
   bool resume = false;
-  std::string training_dir;          ///< "" none; else per-run CSVs in training_dir/runs/
+  std::string training_dir;  ///< "" none; else per-run CSVs in training_dir/runs/
   const std::atomic<bool>* stop = nullptr;
   RunFunction fly = FlyCampaignRun;
-  CampaignComm* comm = nullptr;      ///< null: this process alone
+  CampaignComm* comm = nullptr;                           ///< null: this process alone
   std::function<void(const CampaignProgress&)> progress;  ///< called on the calling thread
-  long max_runs = -1;                ///< stop after this many runs this session (tests; -1 none)
+  long max_runs = -1;                                     ///< stop after this many runs this session (tests; -1 none)
 };
 
 struct CampaignRunSummary {
   long total = 0;
-  long done = 0;             ///< journaled runs (all when complete)
-  long flown_now = 0;        ///< runs flown in this session
-  long resumed = 0;          ///< runs found in the journal at the start
+  long done = 0;       ///< journaled runs (all when complete)
+  long flown_now = 0;  ///< runs flown in this session
+  long resumed = 0;    ///< runs found in the journal at the start
   bool complete = false;
   bool interrupted = false;
   double wall_s = 0.0;
-  std::vector<fdi::CalibrationReport> calibration;  ///< per method (when calibrated)
+  std::vector<fdi::CalibrationReport> calibration;             ///< per method (when calibrated)
   std::vector<std::vector<fdi::ChannelThreshold>> thresholds;  ///< per method
 };
 

@@ -9,8 +9,8 @@ std::string CsvField(const std::string& s) {
 }
 
 void AppendCsvField(std::string* out, const std::string& s) {
-  const bool quote = s.find_first_of(",\"\n\r") != std::string::npos ||
-                     (!s.empty() && (s.front() == ' ' || s.back() == ' '));
+  const bool quote =
+      s.find_first_of(",\"\n\r") != std::string::npos || (!s.empty() && (s.front() == ' ' || s.back() == ' '));
   if (!quote) {
     *out += s;
     return;
@@ -38,8 +38,8 @@ bool CsvReader::Next(std::vector<std::string>* fields) {
   record_line_ = next_line_;
   const size_t start = pos_;
   std::string cur;
-  bool quoted = false;     // inside a quoted field
-  bool was_quoted = false; // the current field started with a quote
+  bool quoted = false;      // inside a quoted field
+  bool was_quoted = false;  // the current field started with a quote
   size_t end = text_.size();
   while (pos_ < text_.size()) {
     const char ch = text_[pos_];

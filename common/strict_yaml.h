@@ -5,8 +5,6 @@
 /// column and the key path; unknown and missing keys are errors; numbers are parsed exactly
 /// (from_chars), with YAML's .inf/.nan spellings.
 
-#include <yaml-cpp/yaml.h>
-
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -15,6 +13,8 @@
 #include <string>
 #include <system_error>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 namespace helisim::common {
 

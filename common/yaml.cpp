@@ -1,12 +1,12 @@
 #include "common/yaml.h"
 
-#include "common/format.h"
-
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include "common/format.h"
 
 namespace helisim::common {
 
@@ -50,12 +50,13 @@ YAML::Node ParseFile(const std::string& path) {
     std::vector<YAML::Node> docs = YAML::LoadAll(ss.str());
     if (docs.size() > 1) {
       const YAML::Mark m = docs[1].Mark();
-      throw InputError(path + ":" + std::to_string(m.line + 1) + ":1: a second YAML document ('---'): a file holds one");
+      throw InputError(path + ":" + std::to_string(m.line + 1) +
+                       ":1: a second YAML document ('---'): a file holds one");
     }
     return docs.empty() ? YAML::Node() : docs[0];
   } catch (const YAML::Exception& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                        ": YAML syntax error: " + e.msg);
+                     ": YAML syntax error: " + e.msg);
   }
 }
 
@@ -63,8 +64,13 @@ YAML::Node ParseFile(const std::string& path) {
 
 YamlMap::YamlMap(YAML::Node node, YAML::Node out, std::string file, std::string dir, std::string path,
                  const Overrides* overrides)
-    : node_(std::move(node)), out_(std::move(out)), file_(std::move(file)), dir_(std::move(dir)),
-      path_(std::move(path)), overrides_(overrides), read_(std::make_shared<std::set<std::string>>()) {
+    : node_(std::move(node)),
+      out_(std::move(out)),
+      file_(std::move(file)),
+      dir_(std::move(dir)),
+      path_(std::move(path)),
+      overrides_(overrides),
+      read_(std::make_shared<std::set<std::string>>()) {
   // yaml-cpp keeps duplicate keys and node[key] finds the first: a second `mass:` appended to a
   // file would be ignored silently, so a duplicate is an error
   if (!node_.IsMap()) return;
@@ -74,7 +80,7 @@ YamlMap::YamlMap(YAML::Node node, YAML::Node out, std::string file, std::string 
     const auto it = seen.find(k);
     if (it != seen.end()) {
       throw InputError(Where(kv.first) + ": " + KeyPath(k) + ": duplicate key (first at line " +
-                          std::to_string(it->second.line + 1) + ", column " + std::to_string(it->second.column + 1) + ")");
+                       std::to_string(it->second.line + 1) + ", column " + std::to_string(it->second.column + 1) + ")");
     }
     seen.emplace(k, kv.first.Mark());
   }
@@ -92,7 +98,7 @@ YamlMap YamlMap::LoadString(const std::string& text, const std::string& name, co
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                        ": YAML syntax error: " + e.msg);
+                     ": YAML syntax error: " + e.msg);
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw InputError(name + ":1:1: the document must be a YAML mapping");
@@ -154,7 +160,8 @@ std::vector<std::string> YamlMap::Keys() const {
 
 void YamlMap::Fail(const std::string& key, const std::string& constraint) const {
   YAML::Node n = node_.IsMap() ? node_[key] : YAML::Node();
-  throw InputError(Where(n) + ": " + KeyPath(key) + " = " + Scalar(Get(key)) + ": " + constraint, Locate(n, KeyPath(key)));
+  throw InputError(Where(n) + ": " + KeyPath(key) + " = " + Scalar(Get(key)) + ": " + constraint,
+                   Locate(n, KeyPath(key)));
 }
 
 void YamlMap::FailHere(const std::string& what) const {
@@ -284,7 +291,8 @@ std::vector<double> YamlMap::NumberList(const std::string& key, const std::vecto
   size_t count = def.size();
   if (n.IsDefined() && !n.IsNull()) {
     if (!n.IsSequence() || n.size() < min_count)
-      Fail(key, "expected a list of at least " + std::to_string(min_count) + " numbers" + (unit.empty() ? "" : " (" + unit + ")"));
+      Fail(key, "expected a list of at least " + std::to_string(min_count) + " numbers" +
+                    (unit.empty() ? "" : " (" + unit + ")"));
     count = n.size();
   }
   return Numbers(key, def, count, min, max, unit);
@@ -311,7 +319,8 @@ YamlMap YamlMap::Map(const std::string& key) {
   YAML::Node n = Get(key);
   YAML::Node out(YAML::NodeType::Map);
   out_[key] = out;
-  if (!n.IsDefined() || n.IsNull()) return YamlMap(YAML::Node(YAML::NodeType::Map), out, file_, dir_, KeyPath(key), overrides_);
+  if (!n.IsDefined() || n.IsNull())
+    return YamlMap(YAML::Node(YAML::NodeType::Map), out, file_, dir_, KeyPath(key), overrides_);
   if (n.IsScalar()) {
     // an include: the value names a YAML file relative to this one
     const std::string inc = JoinPath(dir_, n.Scalar());
@@ -374,9 +383,7 @@ std::string YamlMap::ValueText(const std::string& key) {
   return FlowText(n);
 }
 
-std::string YamlMap::Location(const std::string& key) const {
-  return Where(node_.IsMap() ? node_[key] : YAML::Node());
-}
+std::string YamlMap::Location(const std::string& key) const { return Where(node_.IsMap() ? node_[key] : YAML::Node()); }
 
 std::vector<std::string> YamlMap::ValueTexts(const std::string& key, size_t min_count) {
   MarkRead(key);
@@ -399,8 +406,8 @@ void YamlMap::Finish() const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.Scalar();
     if (!read_->count(k)) {
-      throw InputError(Where(kv.first) + ": " + KeyPath(k) + ": unknown key" +
-                          (path_.empty() ? "" : " in " + path_) + " (check its spelling and indentation)");
+      throw InputError(Where(kv.first) + ": " + KeyPath(k) + ": unknown key" + (path_.empty() ? "" : " in " + path_) +
+                       " (check its spelling and indentation)");
     }
   }
 }

@@ -10,8 +10,6 @@
 /// vehicles/xcell60.yaml`): it is read relative to the including file, and its keys keep their key
 /// path (`vehicle.mass`) while their errors name the included file.
 
-#include <yaml-cpp/yaml.h>
-
 #include <functional>
 #include <limits>
 #include <memory>
@@ -19,6 +17,8 @@
 #include <set>
 #include <string>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "common/errors.h"
 #include "common/format.h"
@@ -40,8 +40,7 @@ class YamlMap {
   /// Loads `path` (a mapping at the top). Throws InputError if it cannot be read or parsed.
   static YamlMap LoadFile(const std::string& path, const Overrides* overrides = nullptr);
   /// Parses YAML text (for tests and for inline documents); `name` stands for the file name.
-  static YamlMap LoadString(const std::string& text, const std::string& name,
-                            const Overrides* overrides = nullptr);
+  static YamlMap LoadString(const std::string& text, const std::string& name, const Overrides* overrides = nullptr);
 
   bool Has(const std::string& key) const;
   /// The value of `key` is a YAML list.
@@ -60,12 +59,12 @@ class YamlMap {
   /// A string that must be one of `choices`.
   std::string Choice(const std::string& key, const std::string& def, const std::vector<std::string>& choices);
   /// A fixed-length list of numbers.
-  std::vector<double> Numbers(const std::string& key, const std::vector<double>& def, size_t count,
-                              double min, double max, const std::string& unit = "");
+  std::vector<double> Numbers(const std::string& key, const std::vector<double>& def, size_t count, double min,
+                              double max, const std::string& unit = "");
 
   /// A list of numbers of any length (at least min_count).
-  std::vector<double> NumberList(const std::string& key, const std::vector<double>& def, size_t min_count,
-                                 double min, double max, const std::string& unit = "");
+  std::vector<double> NumberList(const std::string& key, const std::vector<double>& def, size_t min_count, double min,
+                                 double max, const std::string& unit = "");
   /// A list of strings (at least min_count).
   std::vector<std::string> StringList(const std::string& key, size_t min_count = 1);
   /// A nested mapping (or an include). Absent: an empty mapping whose reads give defaults.

@@ -1,25 +1,25 @@
 #include "dynamics/contact.h"
 
-#include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
 namespace helisim::dynamics {
 
 namespace {
 
-constexpr const char* kSrcAssumed =
-    "assumed: X-Cell 60 class skid gear (no published figure); see dynamics/contact.h";
+constexpr const char* kSrcAssumed = "assumed: X-Cell 60 class skid gear (no published figure); see dynamics/contact.h";
 constexpr const char* kSrcChosen = "implementation choice (see dynamics/contact.h)";
 
 // One contact point evaluated against the terrain.
 struct PointContact {
   bool has_ground = false;
-  double clearance = 0.0;       // m, n . (p - s), > 0 above the ground
-  Eigen::Vector3d normal_W;     // up-pointing unit normal
+  double clearance = 0.0;    // m, n . (p - s), > 0 above the ground
+  Eigen::Vector3d normal_W;  // up-pointing unit normal
 };
 
 PointContact EvalPoint(const Eigen::Vector3d& p_W, const Terrain& terrain) {
@@ -36,8 +36,7 @@ PointContact EvalPoint(const Eigen::Vector3d& p_W, const Terrain& terrain) {
 
 }  // namespace
 
-bool FlatTerrain::GroundBelow(double /*north*/, double /*east*/, double* z_ground_W,
-                              Eigen::Vector3d* normal_W) const {
+bool FlatTerrain::GroundBelow(double /*north*/, double /*east*/, double* z_ground_W, Eigen::Vector3d* normal_W) const {
   *z_ground_W = z0_;
   *normal_W = Eigen::Vector3d(0.0, 0.0, -1.0);
   return true;
@@ -56,11 +55,9 @@ PlaneTerrain::PlaneTerrain(const Eigen::Vector3d& normal_W, const Eigen::Vector3
   }
 }
 
-bool PlaneTerrain::GroundBelow(double north, double east, double* z_ground_W,
-                               Eigen::Vector3d* normal_W) const {
+bool PlaneTerrain::GroundBelow(double north, double east, double* z_ground_W, Eigen::Vector3d* normal_W) const {
   // n . ((north, east, z) - p) = 0
-  *z_ground_W =
-      p_W_.z() - (n_W_.x() * (north - p_W_.x()) + n_W_.y() * (east - p_W_.y())) / n_W_.z();
+  *z_ground_W = p_W_.z() - (n_W_.x() * (north - p_W_.x()) + n_W_.y() * (east - p_W_.y())) / n_W_.z();
   *normal_W = n_W_;
   return true;
 }
@@ -73,16 +70,15 @@ const std::vector<FieldSpec<SkidParams>>& SkidParamSpecs() {
       {"skid_x_rear", &P::skid_x_rear, "m", -5.0, 5.0, kSrcAssumed,
        "rear skid contact points (x_B, negative = behind the c.g.)"},
       {"skid_y", &P::skid_y, "m", 0.01, 5.0, kSrcAssumed, "half track: points at y_B = +-skid_y"},
-      {"skid_height", &P::skid_height, "m", 0.0, 5.0,
-       "X-Cell 60 vehicle file (VehicleParams::skid_height)", "skid bottom below the c.g. (z_B)"},
+      {"skid_height", &P::skid_height, "m", 0.0, 5.0, "X-Cell 60 vehicle file (VehicleParams::skid_height)",
+       "skid bottom below the c.g. (z_B)"},
       {"stiffness", &P::stiffness, "N/m", 1.0, 1e7, kSrcChosen,
        "normal stiffness per point (default: 5 mm static deflection under m g / 4 at 8.2 kg)"},
       {"damping", &P::damping, "N s/m", 0.0, 1e6, kSrcChosen,
        "normal damping per point (default: about 0.5 of critical in heave, roll and pitch)"},
       {"damping_depth", &P::damping_depth, "m", 1e-6, 1.0, kSrcChosen,
        "penetration over which the damping ramps in (force continuous at touchdown)"},
-      {"friction", &P::friction, "-", 0.0, 2.0, "typical skid on grass or concrete",
-       "Coulomb friction coefficient mu"},
+      {"friction", &P::friction, "-", 0.0, 2.0, "typical skid on grass or concrete", "Coulomb friction coefficient mu"},
       {"friction_speed", &P::friction_speed, "m/s", 1e-5, 1.0, kSrcChosen,
        "regularisation speed of the tanh friction (creep on a slope ~ v_reg atanh(tan/mu))"},
       {"max_penetration", &P::max_penetration, "m", 1e-4, 1.0, kSrcChosen,
@@ -186,16 +182,15 @@ bool IsContactCrash(const ContactResult& c, const SkidParams& p, std::string* wh
   char buf[160];
   if (c.max_penetration > p.max_penetration) {
     if (why) {
-      std::snprintf(buf, sizeof(buf), "skid penetration %.3f m beyond max_penetration %.3f m",
-                    c.max_penetration, p.max_penetration);
+      std::snprintf(buf, sizeof(buf), "skid penetration %.3f m beyond max_penetration %.3f m", c.max_penetration,
+                    p.max_penetration);
       *why = buf;
     }
     return true;
   }
   if (c.max_normal_speed > p.max_touchdown_speed) {
     if (why) {
-      std::snprintf(buf, sizeof(buf),
-                    "touchdown at %.2f m/s into the ground beyond max_touchdown_speed %.2f m/s",
+      std::snprintf(buf, sizeof(buf), "touchdown at %.2f m/s into the ground beyond max_touchdown_speed %.2f m/s",
                     c.max_normal_speed, p.max_touchdown_speed);
       *why = buf;
     }
@@ -204,8 +199,8 @@ bool IsContactCrash(const ContactResult& c, const SkidParams& p, std::string* wh
   return false;
 }
 
-void AddExternalWrench(const VehicleParams& vehicle, const Eigen::Vector3d& force_B,
-                       const Eigen::Vector3d& moment_B, State* xdot) {
+void AddExternalWrench(const VehicleParams& vehicle, const Eigen::Vector3d& force_B, const Eigen::Vector3d& moment_B,
+                       State* xdot) {
   Eigen::Matrix3d J;
   J << vehicle.ixx, 0.0, -vehicle.ixz, 0.0, vehicle.iyy, 0.0, -vehicle.ixz, 0.0, vehicle.izz;
   xdot->segment<3>(kVelU) += force_B / vehicle.mass;

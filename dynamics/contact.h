@@ -21,10 +21,11 @@
 /// only up to a creep speed v_reg atanh(tan(theta)/mu); its stiffness mu N / v_reg sets the
 /// fastest eigenvalue a step size must resolve.
 
-#include <Eigen/Core>
 #include <array>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "dynamics/param_spec.h"
 #include "dynamics/state.h"
@@ -41,16 +42,14 @@ class Terrain {
   /// altitude -z_ground_W) and the unit surface normal normal_W (NED, pointing up: z < 0) and
   /// returns true; returns false (outputs untouched) if there is no ground there. Where surfaces
   /// overlap (a box on the terrain) the highest one counts. Both pointers must be non-null.
-  virtual bool GroundBelow(double north, double east, double* z_ground_W,
-                           Eigen::Vector3d* normal_W) const = 0;
+  virtual bool GroundBelow(double north, double east, double* z_ground_W, Eigen::Vector3d* normal_W) const = 0;
 };
 
 /// Flat horizontal ground at z = z0 (NED, m) everywhere; normal (0, 0, -1).
 class FlatTerrain : public Terrain {
  public:
   explicit FlatTerrain(double z0 = 0.0) : z0_(z0) {}
-  bool GroundBelow(double north, double east, double* z_ground_W,
-                   Eigen::Vector3d* normal_W) const override;
+  bool GroundBelow(double north, double east, double* z_ground_W, Eigen::Vector3d* normal_W) const override;
 
  private:
   double z0_;
@@ -62,8 +61,7 @@ class FlatTerrain : public Terrain {
 class PlaneTerrain : public Terrain {
  public:
   PlaneTerrain(const Eigen::Vector3d& normal_W, const Eigen::Vector3d& point_W);
-  bool GroundBelow(double north, double east, double* z_ground_W,
-                   Eigen::Vector3d* normal_W) const override;
+  bool GroundBelow(double north, double east, double* z_ground_W, Eigen::Vector3d* normal_W) const override;
 
  private:
   Eigen::Vector3d n_W_;
@@ -73,15 +71,15 @@ class PlaneTerrain : public Terrain {
 /// Skid landing gear parameters. Defaults: X-Cell 60 class model helicopter (skid geometry
 /// assumed from photographs of the class; stiffness chosen for about 5 mm static deflection).
 struct SkidParams {
-  double skid_x_front = 0.20;    ///< m, front contact points ahead of the c.g. (x_B)
-  double skid_x_rear = -0.25;    ///< m, rear contact points (x_B, negative = behind the c.g.)
-  double skid_y = 0.17;          ///< m, half track: contact points at y_B = +-skid_y
-  double skid_height = 0.20;     ///< m, skid bottom below the c.g. (z_B); = VehicleParams::skid_height
-  double stiffness = 4000.0;     ///< N/m, normal stiffness k per contact point
-  double damping = 90.0;         ///< N s/m, normal damping c per contact point
-  double damping_depth = 0.002;  ///< m, penetration d_ramp over which the damping ramps in
-  double friction = 0.5;         ///< -, Coulomb friction coefficient mu (skid on grass/concrete)
-  double friction_speed = 0.01;  ///< m/s, regularisation speed v_reg of the tanh friction
+  double skid_x_front = 0.20;        ///< m, front contact points ahead of the c.g. (x_B)
+  double skid_x_rear = -0.25;        ///< m, rear contact points (x_B, negative = behind the c.g.)
+  double skid_y = 0.17;              ///< m, half track: contact points at y_B = +-skid_y
+  double skid_height = 0.20;         ///< m, skid bottom below the c.g. (z_B); = VehicleParams::skid_height
+  double stiffness = 4000.0;         ///< N/m, normal stiffness k per contact point
+  double damping = 90.0;             ///< N s/m, normal damping c per contact point
+  double damping_depth = 0.002;      ///< m, penetration d_ramp over which the damping ramps in
+  double friction = 0.5;             ///< -, Coulomb friction coefficient mu (skid on grass/concrete)
+  double friction_speed = 0.01;      ///< m/s, regularisation speed v_reg of the tanh friction
   double max_penetration = 0.05;     ///< m, penetration of any point beyond which it is a crash
   double max_touchdown_speed = 1.5;  ///< m/s, speed into the ground of a contacting point beyond
                                      ///< which it is a crash
@@ -101,10 +99,10 @@ SkidParams SkidParamsFor(const VehicleParams& vehicle, SkidParams base = SkidPar
 struct ContactResult {
   Eigen::Vector3d force_B = Eigen::Vector3d::Zero();   ///< N, total contact force, body axes
   Eigen::Vector3d moment_B = Eigen::Vector3d::Zero();  ///< N m, total moment about the c.g., body axes
-  int points_in_contact = 0;      ///< points with penetration > 0
-  double max_penetration = 0.0;   ///< m, largest penetration d_i (0 if none in contact)
-  double max_normal_speed = 0.0;  ///< m/s, largest speed into the ground d_i' among points in
-                                  ///< contact (0 if none, or all moving out)
+  int points_in_contact = 0;                           ///< points with penetration > 0
+  double max_penetration = 0.0;                        ///< m, largest penetration d_i (0 if none in contact)
+  double max_normal_speed = 0.0;                       ///< m/s, largest speed into the ground d_i' among points in
+                                                       ///< contact (0 if none, or all moving out)
 };
 
 /// Body-frame positions r_i of the four contact points, order: front-left, front-right,
@@ -136,7 +134,7 @@ bool IsContactCrash(const ContactResult& c, const SkidParams& p, std::string* wh
 /// Adds an external wrench (force and moment in B, about the c.g.) to a state derivative
 /// computed by Derivatives(): v_B' += F/m, w_B' += J^-1 M with J as in VehicleParams. Exact,
 /// since the rigid-body equations are linear in F and M.
-void AddExternalWrench(const VehicleParams& vehicle, const Eigen::Vector3d& force_B,
-                       const Eigen::Vector3d& moment_B, State* xdot);
+void AddExternalWrench(const VehicleParams& vehicle, const Eigen::Vector3d& force_B, const Eigen::Vector3d& moment_B,
+                       State* xdot);
 
 }  // namespace helisim::dynamics

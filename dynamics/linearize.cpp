@@ -1,8 +1,10 @@
 #include "dynamics/linearize.h"
-#include "dynamics/rotation.h"
+
+#include <cmath>
 
 #include <Eigen/Geometry>
-#include <cmath>
+
+#include "dynamics/rotation.h"
 
 namespace helisim::dynamics {
 
@@ -43,8 +45,8 @@ Eigen::Matrix3d RightJacobianInverse(const Eigen::Vector3d& phi) {
 }
 
 // error-state derivative at x0 (+) dx with controls u
-Eigen::VectorXd ErrorRate(const State& x0, const Eigen::VectorXd& dx, const Controls& u,
-                          const Wind& wind, const VehicleParams& p, const Environment& env) {
+Eigen::VectorXd ErrorRate(const State& x0, const Eigen::VectorXd& dx, const Controls& u, const Wind& wind,
+                          const VehicleParams& p, const Environment& env) {
   const State x = ApplyError(x0, dx);
   State xd;
   Derivatives(0.0, x, u, wind, p, env, &xd);
@@ -95,13 +97,13 @@ Controls ControlsFromVector(const Eigen::VectorXd& v) {
   return u;
 }
 
-LinearModel Linearize(const State& x0, const Controls& u0, const Wind& wind,
-                      const VehicleParams& p, const Environment& env) {
+LinearModel Linearize(const State& x0, const Controls& u0, const Wind& wind, const VehicleParams& p,
+                      const Environment& env) {
   LinearModel m;
   m.A.resize(kNumErrorStates, kNumErrorStates);
   m.B.resize(kNumErrorStates, kNumInputs);
-  m.state_names = {"pos_n", "pos_e", "pos_d", "vel_u", "vel_v", "vel_w", "dtheta_x", "dtheta_y",
-                   "dtheta_z", "p", "q", "r", "a1", "b1", "omega", "gov_int"};
+  m.state_names = {"pos_n",    "pos_e", "pos_d", "vel_u", "vel_v", "vel_w", "dtheta_x", "dtheta_y",
+                   "dtheta_z", "p",     "q",     "r",     "a1",    "b1",    "omega",    "gov_int"};
   m.input_names = {"col", "lat", "lon", "ped"};
 
   // step per error element: 1e-6 times the element's size (at least 1)
@@ -114,8 +116,7 @@ LinearModel Linearize(const State& x0, const Controls& u0, const Wind& wind,
     Eigen::VectorXd dp = e0, dm = e0;
     dp[j] += h;
     dm[j] -= h;
-    m.A.col(j) = (ErrorRate(x0, dp, u0, wind, p, env) - ErrorRate(x0, dm, u0, wind, p, env)) /
-                 (2.0 * h);
+    m.A.col(j) = (ErrorRate(x0, dp, u0, wind, p, env) - ErrorRate(x0, dm, u0, wind, p, env)) / (2.0 * h);
   }
   const Eigen::VectorXd uv = ControlsToVector(u0);
   for (int j = 0; j < kNumInputs; ++j) {

@@ -7,9 +7,10 @@
 /// rotation: q = q0 (x) exp(dtheta/2)); p, q, r (rad/s); a1, b1 (rad); Omega (rad/s); gov_int (rad)].
 /// Inputs (4): [col, lat, lon, ped] (rad).
 
-#include <Eigen/Core>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "dynamics/state.h"
 #include "dynamics/vehicle.h"
@@ -35,8 +36,8 @@ struct LinearModel {
 /// SO(3)), so A is exact to O(h^2) also away from equilibrium (e.g. in a turn). (x0, u0) need not be
 /// a trim point; the affine term f(x0, u0) is then not part of the model. Controls at a limit give
 /// one-sided (halved) columns of B.
-LinearModel Linearize(const State& x0, const Controls& u0, const Wind& wind,
-                      const VehicleParams& p, const Environment& env);
+LinearModel Linearize(const State& x0, const Controls& u0, const Wind& wind, const VehicleParams& p,
+                      const Environment& env);
 
 /// x0 (+) dx: adds the error (16-vector) to x0; the attitude is q0 (x) exp(dtheta/2), normalised.
 State ApplyError(const State& x0, const Eigen::VectorXd& dx16);

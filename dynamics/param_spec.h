@@ -14,13 +14,13 @@ namespace helisim {
 /// One scalar field of a parameter struct T.
 template <class T>
 struct FieldSpec {
-  const char* key;        ///< YAML key (snake_case), also the last element of the key path
-  double T::*member;      ///< the field it fills
-  const char* unit;       ///< SI unit as written in files and docs ("kg", "rad/s", "-")
-  double min;             ///< inclusive lower bound
-  double max;             ///< inclusive upper bound
-  const char* source;     ///< where the default value comes from
-  const char* doc;        ///< one line of meaning
+  const char* key;     ///< YAML key (snake_case), also the last element of the key path
+  double T::*member;   ///< the field it fills
+  const char* unit;    ///< SI unit as written in files and docs ("kg", "rad/s", "-")
+  double min;          ///< inclusive lower bound
+  double max;          ///< inclusive upper bound
+  const char* source;  ///< where the default value comes from
+  const char* doc;     ///< one line of meaning
 };
 
 /// Checks every field of `value` against its range. Returns an empty string when all are valid,
@@ -30,8 +30,8 @@ std::string ValidateFields(const T& value, const std::vector<FieldSpec<T>>& spec
   for (const auto& f : specs) {
     const double v = value.*(f.member);
     if (!(v >= f.min && v <= f.max)) {
-      return std::string(f.key) + " = " + std::to_string(v) + ". Violated constraint: " +
-             std::to_string(f.min) + " <= " + f.key + " <= " + std::to_string(f.max);
+      return std::string(f.key) + " = " + std::to_string(v) + ". Violated constraint: " + std::to_string(f.min) +
+             " <= " + f.key + " <= " + std::to_string(f.max);
     }
   }
   return {};

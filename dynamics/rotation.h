@@ -3,10 +3,10 @@
 /// Small rotation helpers shared by the model, the sensors, the navigation filter and the loop.
 /// Frames as everywhere: world W = NED, body B = FRD; ZYX Euler angles (yaw, then pitch, then roll).
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Geometry>
 
 namespace helisim::dynamics {
 

@@ -13,13 +13,23 @@
 namespace helisim::dynamics {
 
 enum StateIndex : int {
-  kPosN = 0, kPosE, kPosD,   ///< p_WB_W: c.g. position in W (m)
-  kVelU, kVelV, kVelW,       ///< v_WB_B: c.g. velocity relative to the ground, body axes (m/s)
-  kQw, kQx, kQy, kQz,        ///< q_WB: attitude quaternion, scalar first, unit norm
-  kP, kQ, kR,                ///< w_WB_B: body angular rate (rad/s)
-  kA1, kB1,                  ///< tip-path-plane flapping: a1 longitudinal (+ tilts thrust aft), b1 lateral (rad)
-  kOmega,                    ///< main rotor speed relative to the fuselage (rad/s), turning along +z_B
-  kGovInt,                   ///< governor PI integrator state (rad: integral of speed error)
+  kPosN = 0,
+  kPosE,
+  kPosD,  ///< p_WB_W: c.g. position in W (m)
+  kVelU,
+  kVelV,
+  kVelW,  ///< v_WB_B: c.g. velocity relative to the ground, body axes (m/s)
+  kQw,
+  kQx,
+  kQy,
+  kQz,  ///< q_WB: attitude quaternion, scalar first, unit norm
+  kP,
+  kQ,
+  kR,  ///< w_WB_B: body angular rate (rad/s)
+  kA1,
+  kB1,      ///< tip-path-plane flapping: a1 longitudinal (+ tilts thrust aft), b1 lateral (rad)
+  kOmega,   ///< main rotor speed relative to the fuselage (rad/s), turning along +z_B
+  kGovInt,  ///< governor PI integrator state (rad: integral of speed error)
   kNumStates
 };
 
@@ -42,8 +52,6 @@ struct Wind {
   Eigen::Vector3d w_B = Eigen::Vector3d::Zero();
 };
 
-inline Eigen::Quaterniond AttitudeOf(const State& x) {
-  return Eigen::Quaterniond(x[kQw], x[kQx], x[kQy], x[kQz]);
-}
+inline Eigen::Quaterniond AttitudeOf(const State& x) { return Eigen::Quaterniond(x[kQw], x[kQx], x[kQy], x[kQz]); }
 
 }  // namespace helisim::dynamics

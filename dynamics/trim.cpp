@@ -1,10 +1,11 @@
 #include "dynamics/trim.h"
 
-#include <Eigen/Dense>
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 namespace helisim::dynamics {
 
@@ -56,8 +57,8 @@ Vec9 Residual(const Vec9& z, const Setup& s, const VehicleParams& p, const Envir
 
 // Newton with central-difference Jacobian and backtracking line search. Returns true when
 // max|r| < tol; z is updated in place.
-bool Newton(Vec9* z, const Setup& s, const VehicleParams& p, const Environment& env, double tol,
-            int max_iter, int* iterations, double* final_res) {
+bool Newton(Vec9* z, const Setup& s, const VehicleParams& p, const Environment& env, double tol, int max_iter,
+            int* iterations, double* final_res) {
   Vec9 r = Residual(*z, s, p, env);
   for (int it = 0; it < max_iter; ++it) {
     if (r.lpNorm<Eigen::Infinity>() < tol) {
@@ -106,8 +107,7 @@ TrimResult Trim(const TrimRequest& req, const VehicleParams& p, const Environmen
   if (!env.aerodynamics) {
     throw TrimError("Invalid trim request: no trim exists with env.aerodynamics = false.");
   }
-  const Eigen::Vector3d v_W(req.speed * std::cos(req.heading), req.speed * std::sin(req.heading),
-                            -req.climb_rate);
+  const Eigen::Vector3d v_W(req.speed * std::cos(req.heading), req.speed * std::sin(req.heading), -req.climb_rate);
 
   // continuation from hover in the air and ground velocities
   const double v_max = std::max((v_W - req.wind_W).norm(), v_W.norm());
@@ -125,9 +125,9 @@ TrimResult Trim(const TrimRequest& req, const VehicleParams& p, const Environmen
     const bool ok = Newton(&z, s, p, env, last ? kTol : 1e-6, 60, &iterations, &res);
     if (!ok && (last || !z.allFinite())) {
       std::ostringstream os;
-      os << "Trim did not converge: speed = " << req.speed << " m/s, climb_rate = "
-         << req.climb_rate << " m/s, continuation step " << k << "/" << steps
-         << ", max residual = " << res << " after " << iterations << " Newton iterations.";
+      os << "Trim did not converge: speed = " << req.speed << " m/s, climb_rate = " << req.climb_rate
+         << " m/s, continuation step " << k << "/" << steps << ", max residual = " << res << " after " << iterations
+         << " Newton iterations.";
       throw TrimError(os.str());
     }
   }
@@ -136,8 +136,7 @@ TrimResult Trim(const TrimRequest& req, const VehicleParams& p, const Environmen
   const Setup s{v_W, req.wind_W, req.heading, req.altitude};
   Unpack(z, s, p, &out.x, &out.u);
   const Controls sat = Saturate(out.u, p);
-  if (sat.col != out.u.col || sat.lat != out.u.lat || sat.lon != out.u.lon ||
-      sat.ped != out.u.ped) {
+  if (sat.col != out.u.col || sat.lat != out.u.lat || sat.lon != out.u.lon || sat.ped != out.u.ped) {
     std::ostringstream os;
     os << "Trim needs controls beyond their limits: col = " << out.u.col << ", lat = " << out.u.lat
        << ", lon = " << out.u.lon << ", ped = " << out.u.ped << " rad.";

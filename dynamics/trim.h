@@ -3,9 +3,10 @@
 /// Steady straight-flight trim of the helicopter model: solve f(x, u) = 0 for the non-kinematic
 /// derivatives with the position derivative equal to the requested ground velocity.
 
-#include <Eigen/Core>
 #include <stdexcept>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "dynamics/state.h"
 #include "dynamics/vehicle.h"
@@ -14,11 +15,11 @@ namespace helisim::dynamics {
 
 /// What to trim for. Ground velocity in W: v_W = (speed cos(heading), speed sin(heading), -climb_rate).
 struct TrimRequest {
-  double speed = 0.0;       ///< m/s, horizontal ground speed along the heading; 0 = hover
-  double heading = 0.0;     ///< rad, yaw angle psi (nose direction, from north towards east)
-  double climb_rate = 0.0;  ///< m/s, positive up
+  double speed = 0.0;                                ///< m/s, horizontal ground speed along the heading; 0 = hover
+  double heading = 0.0;                              ///< rad, yaw angle psi (nose direction, from north towards east)
+  double climb_rate = 0.0;                           ///< m/s, positive up
   Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();  ///< m/s, steady wind (air-mass velocity, NED)
-  double altitude = 10.0;   ///< m, initial height: the trim state has pos_d = -altitude
+  double altitude = 10.0;                            ///< m, initial height: the trim state has pos_d = -altitude
 };
 
 /// The trimmed state and controls. `max_residual` is the largest |.| over the non-kinematic

@@ -10,12 +10,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // Sources, in one place so that the table below stays readable.
-constexpr const char* kSrcTable =
-    "Gavrilets 2001 / Handbook Tab. 15.1 (verified in the chapter)";
-constexpr const char* kSrcImpl =
-    "Gavrilets 2001 X-Cell 60 SE (seen in two or more public implementations)";
-constexpr const char* kSrcBoth =
-    "Gavrilets 2001 / Handbook Tab. 15.1 and public implementations";
+constexpr const char* kSrcTable = "Gavrilets 2001 / Handbook Tab. 15.1 (verified in the chapter)";
+constexpr const char* kSrcImpl = "Gavrilets 2001 X-Cell 60 SE (seen in two or more public implementations)";
+constexpr const char* kSrcBoth = "Gavrilets 2001 / Handbook Tab. 15.1 and public implementations";
 constexpr const char* kSrcAssumed = "assumed (not in the sources)";
 
 double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
@@ -26,8 +23,8 @@ double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), 
 // the hub. (x_H, y_H) is the point's horizontal position relative to the hub. C1 smoothstep over
 // a band of width `edge` centred on the wake boundary. `inv_down` = 1 / wake_down_speed, <= 0 when
 // the wake does not go down (then nothing is immersed).
-double WakeImmersion(double x_H, double y_H, double depth, double u_a, double v_a, double inv_down,
-                     double radius, double edge) {
+double WakeImmersion(double x_H, double y_H, double depth, double u_a, double v_a, double inv_down, double radius,
+                     double edge) {
   if (depth <= 0.0 || inv_down <= 0.0) return 0.0;
   const double k = depth * inv_down;
   const double dx = x_H + k * u_a;
@@ -56,8 +53,8 @@ struct RotorOut {
 };
 
 // Momentum-theory rotor (Gavrilets form) for blade pitch theta0 and hub-frame velocity ratios.
-RotorOut Rotor(double theta0, double mu, double mu_z, double radius, double sigma, double lift_slope,
-               double cd0, double ct_max, double eta, double v_tip, double rho) {
+RotorOut Rotor(double theta0, double mu, double mu_z, double radius, double sigma, double lift_slope, double cd0,
+               double ct_max, double eta, double v_tip, double rho) {
   const InflowSolution s = SolveInflow(theta0, mu, mu_z, lift_slope * sigma, eta, ct_max);
   const double q_area = rho * kPi * radius * radius * v_tip * v_tip;  // N
   const double cq = s.ct * (s.lambda0 - mu_z) + cd0 * sigma / 8.0 * (1.0 + 7.0 / 3.0 * mu * mu);
@@ -77,10 +74,9 @@ const std::vector<FieldSpec<VehicleParams>>& VehicleParamSpecs() {
        "product of inertia (0: not given by Gavrilets); must keep J positive definite"},
       {"mr_radius", &P::mr_radius, "m", 0.05, 10.0, kSrcImpl, "main rotor radius R"},
       {"mr_chord", &P::mr_chord, "m", 0.005, 1.0, kSrcTable, "main rotor blade chord"},
-      {"mr_blades", &P::mr_blades, "-", 1.0, 8.0,
-       "Handbook Tab. 15.1 (implied by sigma = 2c/(pi R))", "number of main rotor blades"},
-      {"mr_lift_slope", &P::mr_lift_slope, "1/rad", 1.0, 7.0, kSrcImpl,
-       "main rotor blade lift-curve slope a"},
+      {"mr_blades", &P::mr_blades, "-", 1.0, 8.0, "Handbook Tab. 15.1 (implied by sigma = 2c/(pi R))",
+       "number of main rotor blades"},
+      {"mr_lift_slope", &P::mr_lift_slope, "1/rad", 1.0, 7.0, kSrcImpl, "main rotor blade lift-curve slope a"},
       {"mr_cd0", &P::mr_cd0, "-", 0.0, 0.2, kSrcTable, "main rotor blade profile drag C_D0"},
       {"mr_ct_max", &P::mr_ct_max, "-", 1e-4, 0.05, kSrcTable,
        "main rotor thrust coefficient limit (2.65 m g at omega_nom)"},
@@ -95,8 +91,7 @@ const std::vector<FieldSpec<VehicleParams>>& VehicleParamSpecs() {
        "longitudinal cyclic to a1 gain A_dlon at omega_nom (scales with (Omega/omega_nom)^2)"},
       {"mr_lock_fb", &P::mr_lock_fb, "-", 0.05, 20.0, kSrcImpl,
        "stabilizer-bar Lock number gamma_fb; tau_e = 16/(gamma_fb Omega) = 0.12 s"},
-      {"mr_k_mu", &P::mr_k_mu, "-", 0.0, 2.0, kSrcImpl,
-       "scaling of the flapping response to speed K_mu"},
+      {"mr_k_mu", &P::mr_k_mu, "-", 0.0, 2.0, kSrcImpl, "scaling of the flapping response to speed K_mu"},
       {"mr_wake_efficiency", &P::mr_wake_efficiency, "-", 0.3, 1.5, kSrcImpl,
        "main rotor wake efficiency eta_w (v_i = 4.4 m/s in hover)"},
       {"wake_k_lambda", &P::wake_k_lambda, "-", 0.0, 2.0, kSrcTable,
@@ -109,14 +104,12 @@ const std::vector<FieldSpec<VehicleParams>>& VehicleParamSpecs() {
       {"tr_radius", &P::tr_radius, "m", 0.01, 3.0, kSrcImpl, "tail rotor radius"},
       {"tr_chord", &P::tr_chord, "m", 0.002, 0.5, kSrcTable, "tail rotor blade chord"},
       {"tr_blades", &P::tr_blades, "-", 1.0, 8.0, kSrcAssumed, "number of tail rotor blades"},
-      {"tr_lift_slope", &P::tr_lift_slope, "1/rad", 1.0, 7.0, kSrcTable,
-       "tail rotor blade lift-curve slope"},
+      {"tr_lift_slope", &P::tr_lift_slope, "1/rad", 1.0, 7.0, kSrcTable, "tail rotor blade lift-curve slope"},
       {"tr_cd0", &P::tr_cd0, "-", 0.0, 0.2, kSrcBoth, "tail rotor blade profile drag"},
       {"tr_ct_max", &P::tr_ct_max, "-", 1e-4, 0.2, kSrcTable, "tail rotor thrust coefficient limit"},
       {"tr_wake_efficiency", &P::tr_wake_efficiency, "-", 0.3, 1.5, kSrcAssumed,
        "tail rotor wake efficiency (ideal momentum theory)"},
-      {"tr_gear_ratio", &P::tr_gear_ratio, "-", 0.5, 20.0, kSrcImpl,
-       "tail rotor / main rotor speed ratio n_tr"},
+      {"tr_gear_ratio", &P::tr_gear_ratio, "-", 0.5, 20.0, kSrcImpl, "tail rotor / main rotor speed ratio n_tr"},
       {"tr_arm", &P::tr_arm, "m", 0.05, 20.0, kSrcImpl, "tail rotor hub distance behind the c.g."},
       {"tr_height", &P::tr_height, "m", -2.0, 3.0, kSrcImpl, "tail rotor hub height above the c.g."},
       {"tr_pedal_offset", &P::tr_pedal_offset, "rad", -0.5, 0.5, kSrcTable,
@@ -124,11 +117,9 @@ const std::vector<FieldSpec<VehicleParams>>& VehicleParamSpecs() {
       {"fin_area", &P::fin_area, "m^2", 0.0, 10.0, kSrcImpl,
        "vertical fin area (fin placed at the tail rotor hub, as Gavrilets)"},
       {"fin_lift_slope", &P::fin_lift_slope, "1/rad", 0.0, 7.0, kSrcTable, "fin lift-curve slope"},
-      {"fin_tr_wash", &P::fin_tr_wash, "-", 0.0, 1.0, kSrcTable,
-       "fraction of the fin in the tail rotor wash"},
+      {"fin_tr_wash", &P::fin_tr_wash, "-", 0.0, 1.0, kSrcTable, "fraction of the fin in the tail rotor wash"},
       {"ht_area", &P::ht_area, "m^2", 0.0, 10.0, kSrcImpl, "horizontal stabilizer area"},
-      {"ht_lift_slope", &P::ht_lift_slope, "1/rad", 0.0, 7.0, kSrcTable,
-       "horizontal stabilizer lift-curve slope"},
+      {"ht_lift_slope", &P::ht_lift_slope, "1/rad", 0.0, 7.0, kSrcTable, "horizontal stabilizer lift-curve slope"},
       {"ht_arm", &P::ht_arm, "m", 0.0, 20.0, kSrcImpl, "stabilizer distance behind the c.g."},
       {"ht_height", &P::ht_height, "m", -2.0, 3.0, kSrcAssumed,
        "stabilizer height above the c.g. (sets its depth in the rotor wake)"},
@@ -137,26 +128,23 @@ const std::vector<FieldSpec<VehicleParams>>& VehicleParamSpecs() {
       {"fus_area_z", &P::fus_area_z, "m^2", 0.0, 50.0, kSrcImpl, "fuselage vertical drag area"},
       {"eng_p_max", &P::eng_p_max, "W", 1.0, 1e6, kSrcImpl, "engine power at full throttle"},
       {"eng_p_idle", &P::eng_p_idle, "W", 0.0, 1e6, kSrcImpl, "engine power at zero throttle"},
-      {"eng_gear_ratio", &P::eng_gear_ratio, "-", 1.0, 50.0, kSrcTable,
-       "engine shaft / main rotor speed ratio"},
+      {"eng_gear_ratio", &P::eng_gear_ratio, "-", 1.0, 50.0, kSrcTable, "engine shaft / main rotor speed ratio"},
       {"gov_kp", &P::gov_kp, "s/rad", 0.0, 10.0, kSrcImpl, "governor proportional gain"},
       {"gov_ki", &P::gov_ki, "1/rad", 0.0, 10.0, kSrcImpl, "governor integral gain"},
-      {"gov_ff0", &P::gov_ff0, "-", 0.0, 1.0,
-       "derived here: throttle for zero-collective power at omega_nom",
+      {"gov_ff0", &P::gov_ff0, "-", 0.0, 1.0, "derived here: throttle for zero-collective power at omega_nom",
        "throttle feedforward at zero collective"},
       {"gov_ff_col", &P::gov_ff_col, "1/rad", -20.0, 20.0,
        "derived here: hover trim throttle minus gov_ff0, over hover collective",
        "throttle feedforward slope in collective"},
-      {"col_min", &P::col_min, "rad", -0.5, 0.5,
-       "Handbook Tab. 15.1 (limit 0.183 rad; symmetric range assumed)", "collective lower limit"},
+      {"col_min", &P::col_min, "rad", -0.5, 0.5, "Handbook Tab. 15.1 (limit 0.183 rad; symmetric range assumed)",
+       "collective lower limit"},
       {"col_max", &P::col_max, "rad", -0.5, 0.5, kSrcTable, "collective upper limit"},
       {"lat_max", &P::lat_max, "rad", 0.0, 0.5, kSrcTable, "lateral cyclic limit |lat|"},
       {"lon_max", &P::lon_max, "rad", 0.0, 0.5, kSrcTable, "longitudinal cyclic limit |lon|"},
-      {"ped_min", &P::ped_min, "rad", -1.0, 1.0,
-       "Handbook Tab. 15.1 (limit 0.38 rad; symmetric range assumed)", "pedal lower limit"},
+      {"ped_min", &P::ped_min, "rad", -1.0, 1.0, "Handbook Tab. 15.1 (limit 0.38 rad; symmetric range assumed)",
+       "pedal lower limit"},
       {"ped_max", &P::ped_max, "rad", -1.0, 1.0, kSrcTable, "pedal upper limit"},
-      {"skid_height", &P::skid_height, "m", 0.0, 5.0,
-       "estimate (X-Cell 60 proportions; not in the sources)",
+      {"skid_height", &P::skid_height, "m", 0.0, 5.0, "estimate (X-Cell 60 proportions; not in the sources)",
        "c.g. height above the skid bottom"},
   };
   return specs;
@@ -171,8 +159,7 @@ Controls Saturate(const Controls& u, const VehicleParams& p) {
   return s;
 }
 
-InflowSolution SolveInflow(double theta0, double mu, double mu_z, double a_sigma, double eta,
-                           double ct_max) {
+InflowSolution SolveInflow(double theta0, double mu, double mu_z, double a_sigma, double eta, double ct_max) {
   // C_T(lambda) = c0 - c1 lambda (then clipped); F(lambda) = 2 eta lambda S - C_T = 0.
   const double c0 = 0.5 * a_sigma * (theta0 * (1.0 / 3.0 + 0.5 * mu * mu) + 0.5 * mu_z);
   const double c1 = 0.25 * a_sigma;
@@ -189,8 +176,7 @@ InflowSolution SolveInflow(double theta0, double mu, double mu_z, double a_sigma
   // value at the hover-like estimate lambda_h (root of 2 eta lambda |lambda| + c1 lambda = c0).
   double l;
   {
-    const double lam_h =
-        std::copysign((std::sqrt(c1 * c1 + 4.0 * two_eta * std::abs(c0)) - c1) / (2.0 * two_eta), c0);
+    const double lam_h = std::copysign((std::sqrt(c1 * c1 + 4.0 * two_eta * std::abs(c0)) - c1) / (2.0 * two_eta), c0);
     const double d = lam_h - mu_z;
     const double s0 = std::sqrt(mu2 + d * d);
     l = c0 / (two_eta * s0 + c1);
@@ -247,8 +233,8 @@ InflowSolution SolveInflow(double theta0, double mu, double mu_z, double a_sigma
   return out;
 }
 
-void Derivatives(double /*t*/, const State& x, const Controls& u_in, const Wind& wind,
-                 const VehicleParams& p, const Environment& env, State* xdot, AuxOutputs* aux) {
+void Derivatives(double /*t*/, const State& x, const Controls& u_in, const Wind& wind, const VehicleParams& p,
+                 const Environment& env, State* xdot, AuxOutputs* aux) {
   const Controls u = Saturate(u_in, p);
 
   // attitude (rotation from the normalised quaternion)
@@ -288,17 +274,15 @@ void Derivatives(double /*t*/, const State& x, const Controls& u_in, const Wind&
     const double mu_x = v_air.x() * inv_tip, mu_y = v_air.y() * inv_tip, mu_z = v_air.z() * inv_tip;
     const double mu2 = mu_x * mu_x + mu_y * mu_y;
     const double mu = std::sqrt(mu2);
-    mr = Rotor(u.col, mu, mu_z, R, sigma, p.mr_lift_slope, p.mr_cd0, p.mr_ct_max,
-               p.mr_wake_efficiency, v_tip, rho);
+    mr = Rotor(u.col, mu, mu_z, R, sigma, p.mr_lift_slope, p.mr_cd0, p.mr_ct_max, p.mr_wake_efficiency, v_tip, rho);
     const double T = mr.thrust;
 
     // flapping with stabilizer bar
     const double a_sigma = p.mr_lift_slope * sigma;
     const double da1_dmu = 2.0 * p.mr_k_mu * (4.0 / 3.0 * u.col - mr.lambda0);
-    const double da1_dmuz = p.mr_k_mu * 16.0 * mu_x * std::abs(mu_x) /
-                            (std::max(1.0 - 0.5 * mu2, 0.5) * (8.0 * std::abs(mu_x) + a_sigma));
-    a1dot = -w_B.y() - a1 / tau_e +
-            (p.mr_a_dlon * gain_scale * u.lon + da1_dmu * mu_x + da1_dmuz * mu_z) / tau_e;
+    const double da1_dmuz =
+        p.mr_k_mu * 16.0 * mu_x * std::abs(mu_x) / (std::max(1.0 - 0.5 * mu2, 0.5) * (8.0 * std::abs(mu_x) + a_sigma));
+    a1dot = -w_B.y() - a1 / tau_e + (p.mr_a_dlon * gain_scale * u.lon + da1_dmu * mu_x + da1_dmuz * mu_z) / tau_e;
     b1dot = -w_B.x() - b1 / tau_e + (p.mr_b_dlat * gain_scale * u.lat - da1_dmu * mu_y) / tau_e;
 
     // rotor forces at the hub and hub spring
@@ -315,19 +299,18 @@ void Derivatives(double /*t*/, const State& x, const Controls& u_in, const Wind&
     // tail rotor at r_tr, in the main rotor wake when the skewed wake reaches it
     const Eigen::Vector3d r_tr(-p.tr_arm, 0.0, -p.tr_height);
     Eigen::Vector3d v_tr = v_air + w_rel.cross(r_tr);
-    const double f_tr = WakeImmersion(-p.tr_arm, 0.0, p.mr_hub_height - p.tr_height, v_air.x(),
-                                      v_air.y(), inv_down, R, p.wake_edge_width);
+    const double f_tr = WakeImmersion(-p.tr_arm, 0.0, p.mr_hub_height - p.tr_height, v_air.x(), v_air.y(), inv_down, R,
+                                      p.wake_edge_width);
     v_tr.z() -= p.wake_k_lambda * f_tr * v_i;
     const double v_tip_tr = p.tr_gear_ratio * omega_eff * p.tr_radius;
     const double sigma_tr = p.tr_blades * p.tr_chord / (kPi * p.tr_radius);
     const double v_inplane_tr = std::sqrt(v_tr.x() * v_tr.x() + v_tr.z() * v_tr.z());
-    tr = Rotor(u.ped + p.tr_pedal_offset, v_inplane_tr / v_tip_tr, v_tr.y() / v_tip_tr,
-               p.tr_radius, sigma_tr, p.tr_lift_slope, p.tr_cd0, p.tr_ct_max,
-               p.tr_wake_efficiency, v_tip_tr, rho);
+    tr = Rotor(u.ped + p.tr_pedal_offset, v_inplane_tr / v_tip_tr, v_tr.y() / v_tip_tr, p.tr_radius, sigma_tr,
+               p.tr_lift_slope, p.tr_cd0, p.tr_ct_max, p.tr_wake_efficiency, v_tip_tr, rho);
 
     // vertical fin at the tail rotor, partly in its wash (blown towards +y)
-    const double y_vf = SurfaceForce(rho, p.fin_area, p.fin_lift_slope, v_inplane_tr,
-                                     v_tr.y() - p.fin_tr_wash * tr.v_i);
+    const double y_vf =
+        SurfaceForce(rho, p.fin_area, p.fin_lift_slope, v_inplane_tr, v_tr.y() - p.fin_tr_wash * tr.v_i);
     const Eigen::Vector3d F_tail(0.0, -tr.thrust + y_vf, 0.0);
     F += F_tail;
     M += r_tr.cross(F_tail);
@@ -335,21 +318,19 @@ void Derivatives(double /*t*/, const State& x, const Controls& u_in, const Wind&
     // horizontal stabilizer
     const Eigen::Vector3d r_ht(-p.ht_arm, 0.0, -p.ht_height);
     const Eigen::Vector3d v_ht = v_air + w_rel.cross(r_ht);
-    const double f_ht = WakeImmersion(-p.ht_arm, 0.0, p.mr_hub_height - p.ht_height, v_air.x(),
-                                      v_air.y(), inv_down, R, p.wake_edge_width);
-    const double z_ht = SurfaceForce(rho, p.ht_area, p.ht_lift_slope, std::abs(v_ht.x()),
-                                     v_ht.z() - p.wake_k_lambda * f_ht * v_i);
+    const double f_ht = WakeImmersion(-p.ht_arm, 0.0, p.mr_hub_height - p.ht_height, v_air.x(), v_air.y(), inv_down, R,
+                                      p.wake_edge_width);
+    const double z_ht =
+        SurfaceForce(rho, p.ht_area, p.ht_lift_slope, std::abs(v_ht.x()), v_ht.z() - p.wake_k_lambda * f_ht * v_i);
     const Eigen::Vector3d F_ht(0.0, 0.0, z_ht);
     F += F_ht;
     M += r_ht.cross(F_ht);
 
     // fuselage drag in the downwash
-    const double f_fus = WakeImmersion(0.0, 0.0, p.mr_hub_height, v_air.x(), v_air.y(), inv_down,
-                                       R, p.wake_edge_width);
+    const double f_fus = WakeImmersion(0.0, 0.0, p.mr_hub_height, v_air.x(), v_air.y(), inv_down, R, p.wake_edge_width);
     const Eigen::Vector3d v_f(v_air.x(), v_air.y(), v_air.z() - f_fus * v_i);
     const double V_f = v_f.norm();
-    F += -0.5 * rho * V_f *
-         Eigen::Vector3d(p.fus_area_x * v_f.x(), p.fus_area_y * v_f.y(), p.fus_area_z * v_f.z());
+    F += -0.5 * rho * V_f * Eigen::Vector3d(p.fus_area_x * v_f.x(), p.fus_area_y * v_f.y(), p.fus_area_z * v_f.z());
 
     // engine, governor, drive train
     const double err = p.omega_nom - omega;
@@ -369,8 +350,7 @@ void Derivatives(double /*t*/, const State& x, const Controls& u_in, const Wind&
   State& d = *xdot;
   d.segment<3>(kPosN) = R_WB * v_B;
   d.segment<3>(kVelU) = F / p.mass + g_B - w_B.cross(v_B);
-  const Eigen::Vector3d Jw(p.ixx * w_B.x() - p.ixz * w_B.z(), p.iyy * w_B.y(),
-                           p.izz * w_B.z() - p.ixz * w_B.x());
+  const Eigen::Vector3d Jw(p.ixx * w_B.x() - p.ixz * w_B.z(), p.iyy * w_B.y(), p.izz * w_B.z() - p.ixz * w_B.x());
   const Eigen::Vector3d rhs = M - w_B.cross(Jw);
   const double det = p.ixx * p.izz - p.ixz * p.ixz;
   const double pdot = (p.izz * rhs.x() + p.ixz * rhs.z()) / det;

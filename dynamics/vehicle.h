@@ -24,8 +24,9 @@
 ///
 /// Pure and thread-safe: no I/O, no randomness, no mutable globals.
 
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "dynamics/param_spec.h"
 #include "dynamics/state.h"
@@ -37,11 +38,11 @@ namespace helisim::dynamics {
 /// in VehicleParamSpecs(). Lengths of the tail components are distances from the c.g.
 struct VehicleParams {
   // --- rigid body ---
-  double mass = 8.2;     ///< kg, total mass
-  double ixx = 0.18;     ///< kg m^2, roll inertia about the c.g.
-  double iyy = 0.34;     ///< kg m^2, pitch inertia
-  double izz = 0.28;     ///< kg m^2, yaw inertia
-  double ixz = 0.0;      ///< kg m^2, product of inertia (J = [ixx 0 -ixz; 0 iyy 0; -ixz 0 izz])
+  double mass = 8.2;  ///< kg, total mass
+  double ixx = 0.18;  ///< kg m^2, roll inertia about the c.g.
+  double iyy = 0.34;  ///< kg m^2, pitch inertia
+  double izz = 0.28;  ///< kg m^2, yaw inertia
+  double ixz = 0.0;   ///< kg m^2, product of inertia (J = [ixx 0 -ixz; 0 iyy 0; -ixz 0 izz])
 
   // --- main rotor ---
   double mr_radius = 0.775;         ///< m, main rotor radius R
@@ -63,26 +64,26 @@ struct VehicleParams {
   double rotor_inertia = 0.095;     ///< kg m^2, rotating inertia of the drive train at the rotor shaft
 
   // --- tail rotor (its hub is tr_arm behind and tr_height above the c.g.) ---
-  double tr_radius = 0.13;           ///< m
-  double tr_chord = 0.029;           ///< m
-  double tr_blades = 2.0;            ///< -
-  double tr_lift_slope = 5.0;        ///< 1/rad
-  double tr_cd0 = 0.024;             ///< -
-  double tr_ct_max = 0.05;           ///< -
-  double tr_wake_efficiency = 1.0;   ///< -, eta_w of the tail rotor inflow equation
-  double tr_gear_ratio = 4.66;       ///< -, tail rotor speed / main rotor speed n_tr
-  double tr_arm = 0.91;              ///< m, tail rotor hub behind the c.g. l_tr
-  double tr_height = 0.08;           ///< m, tail rotor hub above the c.g. h_tr
-  double tr_pedal_offset = 0.1;      ///< rad, tail blade pitch = ped + offset
+  double tr_radius = 0.13;          ///< m
+  double tr_chord = 0.029;          ///< m
+  double tr_blades = 2.0;           ///< -
+  double tr_lift_slope = 5.0;       ///< 1/rad
+  double tr_cd0 = 0.024;            ///< -
+  double tr_ct_max = 0.05;          ///< -
+  double tr_wake_efficiency = 1.0;  ///< -, eta_w of the tail rotor inflow equation
+  double tr_gear_ratio = 4.66;      ///< -, tail rotor speed / main rotor speed n_tr
+  double tr_arm = 0.91;             ///< m, tail rotor hub behind the c.g. l_tr
+  double tr_height = 0.08;          ///< m, tail rotor hub above the c.g. h_tr
+  double tr_pedal_offset = 0.1;     ///< rad, tail blade pitch = ped + offset
 
   // --- vertical fin (at the tail rotor position) and horizontal stabilizer ---
-  double fin_area = 0.012;           ///< m^2
-  double fin_lift_slope = 2.0;       ///< 1/rad
-  double fin_tr_wash = 0.2;          ///< -, fraction of the fin in the tail-rotor wash epsilon_vf
-  double ht_area = 0.01;             ///< m^2
-  double ht_lift_slope = 3.0;        ///< 1/rad
-  double ht_arm = 0.71;              ///< m, stabilizer behind the c.g. l_ht
-  double ht_height = 0.0;            ///< m, stabilizer above the c.g.
+  double fin_area = 0.012;      ///< m^2
+  double fin_lift_slope = 2.0;  ///< 1/rad
+  double fin_tr_wash = 0.2;     ///< -, fraction of the fin in the tail-rotor wash epsilon_vf
+  double ht_area = 0.01;        ///< m^2
+  double ht_lift_slope = 3.0;   ///< 1/rad
+  double ht_arm = 0.71;         ///< m, stabilizer behind the c.g. l_ht
+  double ht_height = 0.0;       ///< m, stabilizer above the c.g.
 
   // --- fuselage ---
   double fus_area_x = 0.10;  ///< m^2, frontal drag area S_x
@@ -90,19 +91,19 @@ struct VehicleParams {
   double fus_area_z = 0.15;  ///< m^2, vertical drag area S_z
 
   // --- engine and governor ---
-  double eng_p_max = 2000.0;      ///< W, power at full throttle
-  double eng_p_idle = 0.0;        ///< W, power at zero throttle
-  double eng_gear_ratio = 9.0;    ///< -, engine shaft speed / main rotor speed (for the aux output)
-  double gov_kp = 0.01;           ///< s/rad, proportional gain on (omega_nom - Omega)
-  double gov_ki = 0.02;           ///< 1/rad, integral gain on the integrated speed error
-  double gov_ff0 = 0.39;          ///< -, throttle feedforward at zero collective
-  double gov_ff_col = 1.91;       ///< 1/rad, throttle feedforward slope in collective
+  double eng_p_max = 2000.0;    ///< W, power at full throttle
+  double eng_p_idle = 0.0;      ///< W, power at zero throttle
+  double eng_gear_ratio = 9.0;  ///< -, engine shaft speed / main rotor speed (for the aux output)
+  double gov_kp = 0.01;         ///< s/rad, proportional gain on (omega_nom - Omega)
+  double gov_ki = 0.02;         ///< 1/rad, integral gain on the integrated speed error
+  double gov_ff0 = 0.39;        ///< -, throttle feedforward at zero collective
+  double gov_ff_col = 1.91;     ///< 1/rad, throttle feedforward slope in collective
 
   // --- control limits (rad) ---
   double col_min = -0.183;
   double col_max = 0.183;
-  double lat_max = 0.096;   ///< |lat| <= lat_max
-  double lon_max = 0.096;   ///< |lon| <= lon_max
+  double lat_max = 0.096;  ///< |lat| <= lat_max
+  double lon_max = 0.096;  ///< |lon| <= lon_max
   double ped_min = -0.38;
   double ped_max = 0.38;
 
@@ -133,14 +134,14 @@ Controls Saturate(const Controls& u, const VehicleParams& p);
 
 /// Everything a sensor model or a test needs besides the state derivative.
 struct AuxOutputs {
-  double thrust_mr = 0.0;         ///< N, main rotor thrust T (along -z of the tip-path plane)
-  double thrust_tr = 0.0;         ///< N, tail rotor thrust (force on the vehicle along -y_B)
-  double torque_mr = 0.0;         ///< N m, aerodynamic torque at the main rotor shaft Q_mr
-  double torque_tr = 0.0;         ///< N m, aerodynamic torque at the tail rotor shaft Q_tr
-  double inflow_ratio = 0.0;      ///< -, main rotor induced inflow ratio lambda0
-  double induced_velocity = 0.0;  ///< m/s, v_i = lambda0 Omega R
-  double power_engine = 0.0;      ///< W, engine power
-  double throttle = 0.0;          ///< -, in [0, 1]
+  double thrust_mr = 0.0;                              ///< N, main rotor thrust T (along -z of the tip-path plane)
+  double thrust_tr = 0.0;                              ///< N, tail rotor thrust (force on the vehicle along -y_B)
+  double torque_mr = 0.0;                              ///< N m, aerodynamic torque at the main rotor shaft Q_mr
+  double torque_tr = 0.0;                              ///< N m, aerodynamic torque at the tail rotor shaft Q_tr
+  double inflow_ratio = 0.0;                           ///< -, main rotor induced inflow ratio lambda0
+  double induced_velocity = 0.0;                       ///< m/s, v_i = lambda0 Omega R
+  double power_engine = 0.0;                           ///< W, engine power
+  double throttle = 0.0;                               ///< -, in [0, 1]
   Eigen::Vector3d force_B = Eigen::Vector3d::Zero();   ///< N, total external force incl. gravity
   Eigen::Vector3d moment_B = Eigen::Vector3d::Zero();  ///< N m, total external moment about the c.g.
   Eigen::Vector3d specific_force_B = Eigen::Vector3d::Zero();  ///< m/s^2, (force_B - m g_B)/m
@@ -181,15 +182,14 @@ struct AuxOutputs {
 ///   Omega' = -r' + (Q_e - Q_mr - n_tr Q_tr)/I_rot (rotor turns along +z_B).
 ///
 /// \param xdot  output, must not be null; \param aux  optional outputs (may be null).
-void Derivatives(double t, const State& x, const Controls& u, const Wind& wind,
-                 const VehicleParams& p, const Environment& env, State* xdot,
-                 AuxOutputs* aux = nullptr);
+void Derivatives(double t, const State& x, const Controls& u, const Wind& wind, const VehicleParams& p,
+                 const Environment& env, State* xdot, AuxOutputs* aux = nullptr);
 
 /// Result of the rotor inflow solve (exposed for tests).
 struct InflowSolution {
-  double lambda0 = 0.0;   ///< induced inflow ratio
-  double ct = 0.0;        ///< thrust coefficient (clipped)
-  int iterations = 0;     ///< Newton/bisection iterations used
+  double lambda0 = 0.0;  ///< induced inflow ratio
+  double ct = 0.0;       ///< thrust coefficient (clipped)
+  int iterations = 0;    ///< Newton/bisection iterations used
   bool converged = false;
 };
 
@@ -197,7 +197,6 @@ struct InflowSolution {
 /// C_T = (a sigma/2)[theta0 (1/3 + mu^2/2) + (mu_z - lambda0)/2] clipped to [-ct_max, ct_max].
 /// Newton with a guaranteed bracket and bisection fallback; at most 60 iterations, converges to
 /// |d lambda| <= 1e-15 (1 + |lambda|). `a_sigma` = lift slope x solidity.
-InflowSolution SolveInflow(double theta0, double mu, double mu_z, double a_sigma, double eta,
-                           double ct_max);
+InflowSolution SolveInflow(double theta0, double mu, double mu_z, double a_sigma, double eta, double ct_max);
 
 }  // namespace helisim::dynamics

@@ -18,13 +18,11 @@ namespace helisim::fdi {
 /// One ARX model on all outputs; p = options.okid.markov_parameters; scaling as IdentifyModel.
 StateSpaceModel IdentifyArxModel(const std::vector<Experiment>& raw, double dt,
                                  const std::vector<std::string>& input_names,
-                                 const std::vector<std::string>& output_names,
-                                 const IdentifyOptions& options,
+                                 const std::vector<std::string>& output_names, const IdentifyOptions& options,
                                  const std::vector<SourceRange>& sources = {});
 
 /// One ARX model per output, driven by all inputs and that output.
-Bank IdentifyArxBank(const std::vector<Experiment>& raw, double dt,
-                     const std::vector<std::string>& input_names,
+Bank IdentifyArxBank(const std::vector<Experiment>& raw, double dt, const std::vector<std::string>& input_names,
                      const std::vector<std::string>& output_names, const IdentifyOptions& options,
                      const std::vector<SourceRange>& sources = {});
 

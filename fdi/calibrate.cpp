@@ -138,17 +138,21 @@ void ThresholdCalibrator::Merge(const ThresholdCalibrator& other) {
 double ThresholdCalibrator::hours() const { return static_cast<double>(samples_) * dt_ / 3600.0; }
 
 std::vector<double> ThresholdCalibrator::Serialize() const {
-  std::vector<double> out{kSerialMagic, kSerialVersion, static_cast<double>(channels_.size()), dt_,
-                          static_cast<double>(samples_), static_cast<double>(runs_)};
+  std::vector<double> out{kSerialMagic,
+                          kSerialVersion,
+                          static_cast<double>(channels_.size()),
+                          dt_,
+                          static_cast<double>(samples_),
+                          static_cast<double>(runs_)};
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     out.push_back(static_cast<double>(channels_[i].size()));
     for (unsigned char ch : channels_[i]) out.push_back(static_cast<double>(ch));
     std::vector<std::pair<double, double>> iv = data_[i].intervals;
     const double dropped = Prune(iv);
     const Channel& c = data_[i];
-    out.insert(out.end(), {c.sum, c.sum_sq, static_cast<double>(c.count), c.max_statistic, c.previous,
-                           c.has_previous ? 1.0 : 0.0, std::max(c.truncated_at, dropped),
-                           static_cast<double>(iv.size())});
+    out.insert(out.end(),
+               {c.sum, c.sum_sq, static_cast<double>(c.count), c.max_statistic, c.previous, c.has_previous ? 1.0 : 0.0,
+                std::max(c.truncated_at, dropped), static_cast<double>(iv.size())});
     for (const auto& [a, b] : iv) {
       out.push_back(a);
       out.push_back(b);
@@ -229,8 +233,7 @@ CalibrationReport ThresholdCalibrator::Calibrate(const CalibrationOptions& optio
     const CrossingCurve curve(kept);
     if (curve.x.empty()) throw InputError("calibrate: no data for channel '" + cc.channel + "'");
     // tail model above u: u at about max(30, 6 min_tail_events) crossings
-    const double tail_count = std::min(std::max(30.0, 6.0 * options.min_tail_events),
-                                       static_cast<double>(curve.Max()));
+    const double tail_count = std::min(std::max(30.0, 6.0 * options.min_tail_events), static_cast<double>(curve.Max()));
     double u = curve.Level(tail_count - 0.5);
     if (!std::isfinite(u)) u = curve.Level(curve.Max() - 0.5);
     const double Nu = static_cast<double>(curve.At(u));
@@ -252,7 +255,8 @@ CalibrationReport ThresholdCalibrator::Calibrate(const CalibrationOptions& optio
     if (!(cc.level > 0.0)) cc.level = std::max(1e-12, 1e-6 * std::abs(c.max_statistic));
     cc.threshold = options.margin * cc.level;
     cc.crossings_at_threshold = curve.At(cc.threshold);
-    const double n_thr = (tail_ok && cc.threshold >= u) ? tail(cc.threshold) : static_cast<double>(cc.crossings_at_threshold);
+    const double n_thr =
+        (tail_ok && cc.threshold >= u) ? tail(cc.threshold) : static_cast<double>(cc.crossings_at_threshold);
     cc.expected_per_hour = rep.hours > 0 ? n_thr / rep.hours : 0.0;
     rep.channels.push_back(cc);
   }

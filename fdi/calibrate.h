@@ -28,10 +28,11 @@
 /// Memory: per channel, the few thousand largest up-crossing intervals (bounded, independent of the
 /// amount of data), plus running moments of R for CUSUM/GLR standardization.
 
-#include <Eigen/Dense>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include "fdi/monitor.h"
 
@@ -45,19 +46,19 @@ struct CalibrationOptions {
 
 struct ChannelCalibration {
   std::string channel;
-  double threshold = 0.0;       ///< margin * level (what the monitor uses)
-  double level = 0.0;           ///< h(lambda) before the margin
-  std::string method;           ///< "empirical" or "tail"
-  double mean = 0.0;            ///< of R on the data (CUSUM/GLR standardization)
-  double stddev = 0.0;          ///< of R on the data
-  double max_statistic = 0.0;   ///< largest s~ seen
+  double threshold = 0.0;           ///< margin * level (what the monitor uses)
+  double level = 0.0;               ///< h(lambda) before the margin
+  std::string method;               ///< "empirical" or "tail"
+  double mean = 0.0;                ///< of R on the data (CUSUM/GLR standardization)
+  double stddev = 0.0;              ///< of R on the data
+  double max_statistic = 0.0;       ///< largest s~ seen
   long crossings_at_threshold = 0;  ///< N(threshold) on the calibration data
   double expected_per_hour = 0.0;   ///< estimated false-alarm rate at `threshold` (tail model)
 };
 
 struct CalibrationReport {
-  double hours = 0.0;   ///< T, hours of data after warm-up
-  long runs = 0;        ///< logs or runs seen
+  double hours = 0.0;  ///< T, hours of data after warm-up
+  long runs = 0;       ///< logs or runs seen
   CalibrationOptions options;
   std::vector<ChannelCalibration> channels;
 };
@@ -91,7 +92,7 @@ class ThresholdCalibrator {
  private:
   struct Channel {
     std::vector<std::pair<double, double>> intervals;  // (s~_{k-1}, s~_k] of up-crossings, largest kept
-    double sum = 0.0, sum_sq = 0.0;                     // of R
+    double sum = 0.0, sum_sq = 0.0;                    // of R
     long count = 0;
     double max_statistic = 0.0;
     double previous = 0.0;

@@ -47,8 +47,8 @@ ChannelScaling ComputeScaling(const std::vector<Experiment>& raw, double dt, dou
     if (!(s.output_scale(i) > 0.0)) s.output_scale(i) = 1.0;
   for (Eigen::Index i = 0; i < m; ++i) {
     if (!(s.input_scale(i) > 0.0)) {
-      const std::string name = i < static_cast<Eigen::Index>(input_names.size()) ? input_names[i]
-                                                                                 : "input " + std::to_string(i);
+      const std::string name =
+          i < static_cast<Eigen::Index>(input_names.size()) ? input_names[i] : "input " + std::to_string(i);
       throw ConstantInputError("input '" + name + "' never moved", name);
     }
   }
@@ -67,8 +67,7 @@ std::vector<Experiment> ApplyScaling(const std::vector<Experiment>& raw, const C
   return out;
 }
 
-std::vector<OutputFit> ComputeFitPooled(const StateSpaceModel& model,
-                                        const std::vector<Experiment>& raw) {
+std::vector<OutputFit> ComputeFitPooled(const StateSpaceModel& model, const std::vector<Experiment>& raw) {
   const Eigen::Index q = static_cast<Eigen::Index>(model.outputs.size());
   const int horizons[3] = {1, 10, 50};
   Eigen::MatrixXd num = Eigen::MatrixXd::Zero(q, 3);
@@ -118,7 +117,8 @@ void CenterOneStepResidual(StateSpaceModel& model, const std::vector<Experiment>
     const Eigen::Index q = model.C.rows(), n = model.A.rows();
     const double rho = (model.A - model.K * model.C).eigenvalues().cwiseAbs().maxCoeff();
     const double settle = rho < 1e-12 ? static_cast<double>(n)
-                          : rho < 1.0 ? std::ceil(std::log(1e-8) / std::log(rho)) : 1e9;
+                          : rho < 1.0 ? std::ceil(std::log(1e-8) / std::log(rho))
+                                      : 1e9;
     Eigen::VectorXd mean_e = Eigen::VectorXd::Zero(q);
     double count = 0.0;
     for (const auto& ex : raw) {
@@ -139,8 +139,8 @@ void CenterOneStepResidual(StateSpaceModel& model, const std::vector<Experiment>
   }
   model.output_max_deviation.setZero();
   for (const auto& ex : raw)
-    model.output_max_deviation = model.output_max_deviation.cwiseMax(
-        (ex.y.colwise() - model.output_offset).cwiseAbs().rowwise().maxCoeff());
+    model.output_max_deviation =
+        model.output_max_deviation.cwiseMax((ex.y.colwise() - model.output_offset).cwiseAbs().rowwise().maxCoeff());
 }
 
 Eigen::MatrixXd InnovationCovariance(const StateSpaceModel& model, const std::vector<Experiment>& raw) {
@@ -164,10 +164,9 @@ Eigen::MatrixXd InnovationCovariance(const StateSpaceModel& model, const std::ve
 }
 
 StateSpaceModel IdentifyModel(const std::vector<Experiment>& raw, double dt,
-                              const std::vector<std::string>& input_names,
-                              const std::vector<std::string>& output_names,
-                              const IdentifyOptions& options,
-                              const std::vector<SourceRange>& sources, OkidResult* details) {
+                              const std::vector<std::string>& input_names, const std::vector<std::string>& output_names,
+                              const IdentifyOptions& options, const std::vector<SourceRange>& sources,
+                              OkidResult* details) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw OptionError("identify: dt must be > 0");
   if (raw.empty()) throw InputError("identify: no experiment given");
   if (static_cast<Eigen::Index>(input_names.size()) != raw.front().u.rows() ||
@@ -203,8 +202,7 @@ StateSpaceModel IdentifyModel(const std::vector<Experiment>& raw, double dt,
   return model;
 }
 
-Bank IdentifyBank(const std::vector<Experiment>& raw, double dt,
-                  const std::vector<std::string>& input_names,
+Bank IdentifyBank(const std::vector<Experiment>& raw, double dt, const std::vector<std::string>& input_names,
                   const std::vector<std::string>& output_names, const IdentifyOptions& options,
                   const std::vector<SourceRange>& sources, std::vector<OkidResult>* details) {
   if (raw.empty()) throw InputError("identify: no experiment given");
@@ -215,8 +213,8 @@ Bank IdentifyBank(const std::vector<Experiment>& raw, double dt,
     one.reserve(raw.size());
     for (const auto& ex : raw) one.push_back({ex.u, ex.y.row(static_cast<Eigen::Index>(j))});
     OkidResult r;
-    bank.models.push_back(IdentifyModel(one, dt, input_names, {output_names[j]}, options, sources,
-                                        details ? &r : nullptr));
+    bank.models.push_back(
+        IdentifyModel(one, dt, input_names, {output_names[j]}, options, sources, details ? &r : nullptr));
     if (details) details->push_back(std::move(r));
   }
   return bank;

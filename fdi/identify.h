@@ -54,19 +54,15 @@ std::vector<Experiment> ApplyScaling(const std::vector<Experiment>& raw, const C
 /// identification data (ComputeFitPooled). dt in s.
 /// Names give the model's inputs/outputs; sources are copied into the model.
 StateSpaceModel IdentifyModel(const std::vector<Experiment>& raw, double dt,
-                              const std::vector<std::string>& input_names,
-                              const std::vector<std::string>& output_names,
-                              const IdentifyOptions& options,
-                              const std::vector<SourceRange>& sources = {},
+                              const std::vector<std::string>& input_names, const std::vector<std::string>& output_names,
+                              const IdentifyOptions& options, const std::vector<SourceRange>& sources = {},
                               OkidResult* details = nullptr);
 
 /// The seed paper's bank (Figure 2): one model per output j, driven by all inputs and y_j only.
 /// `details`, if given, receives one OkidResult per model.
-Bank IdentifyBank(const std::vector<Experiment>& raw, double dt,
-                  const std::vector<std::string>& input_names,
+Bank IdentifyBank(const std::vector<Experiment>& raw, double dt, const std::vector<std::string>& input_names,
                   const std::vector<std::string>& output_names, const IdentifyOptions& options,
-                  const std::vector<SourceRange>& sources = {},
-                  std::vector<OkidResult>* details = nullptr);
+                  const std::vector<SourceRange>& sources = {}, std::vector<OkidResult>* details = nullptr);
 
 /// The offset correction of the file comment: shifts model.output_offset by delta so that the mean
 /// one-step residual over `raw` (after the observer's start-up transient) is zero, then recomputes
@@ -80,7 +76,6 @@ Eigen::MatrixXd InnovationCovariance(const StateSpaceModel& model, const std::ve
 
 /// Fit pooled over several experiments: VAF per output over the concatenation of every experiment's
 /// predictions (each experiment run separately from x = 0, warm-up excluded in each).
-std::vector<OutputFit> ComputeFitPooled(const StateSpaceModel& model,
-                                        const std::vector<Experiment>& raw);
+std::vector<OutputFit> ComputeFitPooled(const StateSpaceModel& model, const std::vector<Experiment>& raw);
 
 }  // namespace helisim::fdi

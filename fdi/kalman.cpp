@@ -120,7 +120,8 @@ StateSpaceModel KalmanPredictorModel(const LinearGaussianSystem& system, double 
   }
   Eigen::MatrixXd P = Hk;
   Eigen::MatrixXd K;
-  if (!converged) throw IdentificationError("Kalman baseline: the doubling iteration for the Riccati equation did not converge");
+  if (!converged)
+    throw IdentificationError("Kalman baseline: the doubling iteration for the Riccati equation did not converge");
   const Eigen::MatrixXd Sy = o.C * P * o.C.transpose() + Rs;
   K = (o.A * P * o.C.transpose() + So) * Sy.llt().solve(Iq);
   const double rho = (o.A - K * o.C).eigenvalues().cwiseAbs().maxCoeff();

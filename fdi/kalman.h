@@ -5,9 +5,10 @@
 ///   x[k+1] = A x[k] + B u[k] + K (y[k] - C x[k] - D u[k]),
 /// so that a Kalman bank runs on the same residual and detector chain as an OKID bank.
 
-#include <Eigen/Dense>
 #include <string>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include "fdi/model.h"
 
@@ -21,9 +22,8 @@ struct ObservableSubsystem {
   Eigen::MatrixXd T, A, B, C, D;
   int dimension() const { return static_cast<int>(T.cols()); }
 };
-ObservableSubsystem ObservablePart(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                   const Eigen::MatrixXd& C, const Eigen::MatrixXd& D,
-                                   double tol = 1e-9);
+ObservableSubsystem ObservablePart(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
+                                   const Eigen::MatrixXd& D, double tol = 1e-9);
 
 /// A known discrete system x[k+1] = A x + B u + w, y = C x + D u + v, E[w w'] = Q, E[v v'] = R,
 /// E[w v'] = S (all in the units of its inputs and outputs, deviations from the operating point).

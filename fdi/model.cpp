@@ -13,8 +13,7 @@ namespace {
 void CheckShape(const char* name, const Eigen::MatrixXd& M, Eigen::Index rows, Eigen::Index cols) {
   if (M.rows() != rows || M.cols() != cols) {
     std::ostringstream os;
-    os << "model: " << name << " is " << M.rows() << "x" << M.cols() << ", expected " << rows << "x"
-       << cols;
+    os << "model: " << name << " is " << M.rows() << "x" << M.cols() << ", expected " << rows << "x" << cols;
     throw ModelError(os.str());
   }
   if (!M.allFinite()) throw ModelError(std::string("model: ") + name + " has a NaN or Inf entry");
@@ -27,8 +26,7 @@ void CheckVector(const char* name, const Eigen::VectorXd& v, Eigen::Index size, 
     throw ModelError(os.str());
   }
   if (!v.allFinite()) throw ModelError(std::string("model: ") + name + " has a NaN or Inf entry");
-  if (positive && !(v.array() > 0.0).all())
-    throw ModelError(std::string("model: ") + name + " must be > 0 everywhere");
+  if (positive && !(v.array() > 0.0).all()) throw ModelError(std::string("model: ") + name + " must be > 0 everywhere");
 }
 
 struct Scaled {
@@ -39,9 +37,9 @@ Scaled ToModel(const StateSpaceModel& m, const Eigen::MatrixXd& u_raw, const Eig
   if (u_raw.rows() != static_cast<Eigen::Index>(m.inputs.size()) ||
       y_raw.rows() != static_cast<Eigen::Index>(m.outputs.size()) || u_raw.cols() != y_raw.cols()) {
     std::ostringstream os;
-    os << "prediction: data have " << u_raw.rows() << " inputs, " << y_raw.rows() << " outputs ("
-       << u_raw.cols() << " and " << y_raw.cols() << " samples); the model has " << m.inputs.size()
-       << " inputs and " << m.outputs.size() << " outputs";
+    os << "prediction: data have " << u_raw.rows() << " inputs, " << y_raw.rows() << " outputs (" << u_raw.cols()
+       << " and " << y_raw.cols() << " samples); the model has " << m.inputs.size() << " inputs and "
+       << m.outputs.size() << " outputs";
     throw InputError(os.str());
   }
   Scaled s;
@@ -52,10 +50,10 @@ Scaled ToModel(const StateSpaceModel& m, const Eigen::MatrixXd& u_raw, const Eig
 
 // Inverse standard normal CDF (Acklam's rational approximation, relative error < 1.2e-9).
 double NormalQuantile(double p) {
-  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                              1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                             6.680131188771972e+01,  -1.328068155288572e+01};
+                             6.680131188771972e+01, -1.328068155288572e+01};
   static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                              -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
@@ -79,8 +77,8 @@ void ValidateModel(const StateSpaceModel& model) {
   const Eigen::Index m = static_cast<Eigen::Index>(model.inputs.size());
   const Eigen::Index q = static_cast<Eigen::Index>(model.outputs.size());
   if (model.format_version != kModelFormatVersion)
-    throw ModelError("model: format_version " + std::to_string(model.format_version) +
-                     " is not supported (expected " + std::to_string(kModelFormatVersion) + ")");
+    throw ModelError("model: format_version " + std::to_string(model.format_version) + " is not supported (expected " +
+                     std::to_string(kModelFormatVersion) + ")");
   if (!(model.dt > 0.0) || !std::isfinite(model.dt)) throw ModelError("model: dt must be > 0");
   if (n < 1) throw ModelError("model: order must be >= 1");
   if (m < 1 || q < 1) throw ModelError("model: needs at least one input and one output");
@@ -96,12 +94,11 @@ void ValidateModel(const StateSpaceModel& model) {
   CheckVector("output_scale", model.output_scale, q, true);
   CheckVector("output_max_deviation", model.output_max_deviation, q, false);
   if (!model.fit.empty() && static_cast<Eigen::Index>(model.fit.size()) != q)
-    throw ModelError("model: fit has " + std::to_string(model.fit.size()) + " entries, expected " +
-                     std::to_string(q));
+    throw ModelError("model: fit has " + std::to_string(model.fit.size()) + " entries, expected " + std::to_string(q));
 }
 
-Eigen::MatrixXd PredictOneStep(const StateSpaceModel& model, const Eigen::MatrixXd& u_raw,
-                               const Eigen::MatrixXd& y_raw, Eigen::MatrixXd* states) {
+Eigen::MatrixXd PredictOneStep(const StateSpaceModel& model, const Eigen::MatrixXd& u_raw, const Eigen::MatrixXd& y_raw,
+                               Eigen::MatrixXd* states) {
   const Scaled s = ToModel(model, u_raw, y_raw);
   const Eigen::Index N = s.u.cols();
   const Eigen::Index n = model.order;
@@ -117,8 +114,8 @@ Eigen::MatrixXd PredictOneStep(const StateSpaceModel& model, const Eigen::Matrix
   return yhat;
 }
 
-Eigen::MatrixXd PredictKStep(const StateSpaceModel& model, const Eigen::MatrixXd& u_raw,
-                             const Eigen::MatrixXd& y_raw, int k) {
+Eigen::MatrixXd PredictKStep(const StateSpaceModel& model, const Eigen::MatrixXd& u_raw, const Eigen::MatrixXd& y_raw,
+                             int k) {
   if (k < 1) throw std::invalid_argument("PredictKStep: k must be >= 1");
   Eigen::MatrixXd X;
   const Eigen::MatrixXd one = PredictOneStep(model, u_raw, y_raw, &X);
@@ -187,8 +184,8 @@ WhitenessResult ResidualWhiteness(const Eigen::VectorXd& e, int max_lag) {
   while (b > a && !std::isfinite(e(b - 1))) --b;
   const Eigen::Index N = b - a;
   if (N <= max_lag + 1)
-    throw std::invalid_argument("ResidualWhiteness: " + std::to_string(N) + " samples for " +
-                                std::to_string(max_lag) + " lags");
+    throw std::invalid_argument("ResidualWhiteness: " + std::to_string(N) + " samples for " + std::to_string(max_lag) +
+                                " lags");
   Eigen::VectorXd x = e.segment(a, N);
   if (!x.allFinite()) throw std::invalid_argument("ResidualWhiteness: NaN inside the sequence");
   x.array() -= x.mean();

@@ -9,15 +9,15 @@
 ///   x[k+1] = A x[k] + B u~[k] + K (y~[k] - C x[k] - D u~[k]),   y^~[k] = C x[k] + D u~[k].
 /// All functions below take and return RAW values; the scaling is applied inside.
 
-#include <Eigen/Dense>
 #include <string>
 #include <vector>
+
+#include <Eigen/Dense>
 
 namespace helisim::fdi {
 
 /// The observer equation as written into every model file.
-inline constexpr const char* kObserverEquation =
-    "x[k+1] = A x[k] + B u[k] + K (y[k] - C x[k] - D u[k])";
+inline constexpr const char* kObserverEquation = "x[k+1] = A x[k] + B u[k] + K (y[k] - C x[k] - D u[k])";
 
 /// Current version of the model and bank file formats.
 inline constexpr int kModelFormatVersion = 1;
@@ -40,28 +40,28 @@ struct SourceRange {
 /// Shapes: n = order, m = inputs.size(), q = outputs.size().
 struct StateSpaceModel {
   int format_version = kModelFormatVersion;
-  double dt = 0.0;                    ///< sample period (s)
-  std::vector<std::string> inputs;    ///< m input names (log columns)
-  std::vector<std::string> outputs;   ///< q output names (log columns)
-  int order = 0;                      ///< n
-  int markov_parameters = 0;          ///< p, observer Markov parameters used in the regression
-  Eigen::MatrixXd A;                  ///< n x n
-  Eigen::MatrixXd B;                  ///< n x m
-  Eigen::MatrixXd C;                  ///< q x n
-  Eigen::MatrixXd D;                  ///< q x m
-  Eigen::MatrixXd K;                  ///< n x q, predictor gain (= -G of the seed paper)
+  double dt = 0.0;                   ///< sample period (s)
+  std::vector<std::string> inputs;   ///< m input names (log columns)
+  std::vector<std::string> outputs;  ///< q output names (log columns)
+  int order = 0;                     ///< n
+  int markov_parameters = 0;         ///< p, observer Markov parameters used in the regression
+  Eigen::MatrixXd A;                 ///< n x n
+  Eigen::MatrixXd B;                 ///< n x m
+  Eigen::MatrixXd C;                 ///< q x n
+  Eigen::MatrixXd D;                 ///< q x m
+  Eigen::MatrixXd K;                 ///< n x q, predictor gain (= -G of the seed paper)
   std::string observer = kObserverEquation;
-  Eigen::VectorXd input_offset;       ///< m, raw units (operating point)
-  Eigen::VectorXd output_offset;      ///< q, raw units
-  Eigen::VectorXd input_scale;        ///< m, raw units per model unit (> 0)
-  Eigen::VectorXd output_scale;       ///< q, raw units per model unit (> 0)
-  Eigen::VectorXd output_max_deviation;  ///< q, max |y_raw - output_offset| over identification data
+  Eigen::VectorXd input_offset;            ///< m, raw units (operating point)
+  Eigen::VectorXd output_offset;           ///< q, raw units
+  Eigen::VectorXd input_scale;             ///< m, raw units per model unit (> 0)
+  Eigen::VectorXd output_scale;            ///< q, raw units per model unit (> 0)
+  Eigen::VectorXd output_max_deviation;    ///< q, max |y_raw - output_offset| over identification data
   Eigen::VectorXd hankel_singular_values;  ///< singular values of the Hankel matrix H(0), descending
-  Eigen::MatrixXd innovation_covariance;  ///< q x q, scaled units: covariance of the one-step error
-                                          ///< on the identification data (empty if unknown)
-  std::string method = "okid";        ///< how it was obtained: okid, arx, kalman
-  std::vector<OutputFit> fit;         ///< q entries, on the identification data
-  std::vector<SourceRange> source;    ///< logs and time ranges used
+  Eigen::MatrixXd innovation_covariance;   ///< q x q, scaled units: covariance of the one-step error
+                                           ///< on the identification data (empty if unknown)
+  std::string method = "okid";             ///< how it was obtained: okid, arx, kalman
+  std::vector<OutputFit> fit;              ///< q entries, on the identification data
+  std::vector<SourceRange> source;         ///< logs and time ranges used
 };
 
 /// A bank of models (the seed paper's Figure 2: one observer per output, each driven by all inputs
@@ -77,19 +77,18 @@ void ValidateModel(const StateSpaceModel& model);
 /// Runs the observer over a record and returns the one-step-ahead predictions y^[k | k-1].
 /// u_raw: m x N, y_raw: q x N (columns are samples). Returns q x N (raw units). x[0] = 0.
 /// If `states` is given it receives the n x (N+1) observer states x[0..N].
-Eigen::MatrixXd PredictOneStep(const StateSpaceModel& model, const Eigen::MatrixXd& u_raw,
-                               const Eigen::MatrixXd& y_raw, Eigen::MatrixXd* states = nullptr);
+Eigen::MatrixXd PredictOneStep(const StateSpaceModel& model, const Eigen::MatrixXd& u_raw, const Eigen::MatrixXd& y_raw,
+                               Eigen::MatrixXd* states = nullptr);
 
 /// k-step-ahead predictions y^[j | j-k] (k >= 1): the observer uses y up to j-k, then the model runs
 /// open loop on the inputs u[j-k+1..j]. Returns q x N; columns j < k - 1 are NaN. k = 1 equals
 /// PredictOneStep. Cost O(N k n^2).
-Eigen::MatrixXd PredictKStep(const StateSpaceModel& model, const Eigen::MatrixXd& u_raw,
-                             const Eigen::MatrixXd& y_raw, int k);
+Eigen::MatrixXd PredictKStep(const StateSpaceModel& model, const Eigen::MatrixXd& u_raw, const Eigen::MatrixXd& y_raw,
+                             int k);
 
 /// Variance accounted for per row (%): 100 (1 - var(y - y^) / var(y)) over columns
 /// [first, N) where the prediction is finite. Returns q values; NaN if var(y) == 0.
-Eigen::VectorXd VarianceAccountedFor(const Eigen::MatrixXd& y, const Eigen::MatrixXd& y_hat,
-                                     int first = 0);
+Eigen::VectorXd VarianceAccountedFor(const Eigen::MatrixXd& y, const Eigen::MatrixXd& y_hat, int first = 0);
 
 /// Number of leading samples excluded from fits: the observer starts at x = 0 and needs about p
 /// steps to forget it, plus the k-step horizon. Equals markov_parameters + k.
@@ -109,14 +108,14 @@ std::vector<OutputFit> ComputeFit(const StateSpaceModel& model, const Eigen::Mat
 /// Ljung-Box is chosen over the simple count because the count is coarse for small L (one lag out
 /// of 20 outside the band is 95% inside, exactly the expectation) while Q pools all lags.
 struct WhitenessResult {
-  int lags = 0;                   ///< L
-  int samples = 0;                ///< N
-  double bound = 0.0;             ///< 1.96 / sqrt(N)
+  int lags = 0;                         ///< L
+  int samples = 0;                      ///< N
+  double bound = 0.0;                   ///< 1.96 / sqrt(N)
   std::vector<double> autocorrelation;  ///< r_1..r_L
-  double fraction_inside = 0.0;   ///< fraction of lags with |r_l| <= bound
-  double ljung_box_q = 0.0;       ///< Q
-  double chi2_95 = 0.0;           ///< chi-square 95% quantile with L degrees of freedom
-  bool white = false;             ///< Q <= chi2_95
+  double fraction_inside = 0.0;         ///< fraction of lags with |r_l| <= bound
+  double ljung_box_q = 0.0;             ///< Q
+  double chi2_95 = 0.0;                 ///< chi-square 95% quantile with L degrees of freedom
+  bool white = false;                   ///< Q <= chi2_95
 };
 
 /// Whiteness test over the finite entries of e (NaNs skipped at the start/end only; a NaN inside the

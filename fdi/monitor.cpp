@@ -121,8 +121,8 @@ void CheckInnovationCovariance(const StateSpaceModel& m) {
   const Eigen::Index q = static_cast<Eigen::Index>(m.outputs.size());
   const Eigen::MatrixXd& S = m.innovation_covariance;
   if (S.rows() != q || S.cols() != q)
-    throw ModelError("model: innovation_covariance is " + std::to_string(S.rows()) + "x" +
-                     std::to_string(S.cols()) + ", expected " + std::to_string(q) + "x" + std::to_string(q));
+    throw ModelError("model: innovation_covariance is " + std::to_string(S.rows()) + "x" + std::to_string(S.cols()) +
+                     ", expected " + std::to_string(q) + "x" + std::to_string(q));
   if (!S.allFinite()) throw ModelError("model: innovation_covariance has a NaN or Inf entry");
   Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (S + S.transpose()));
   if (llt.info() != Eigen::Success) throw ModelError("model: innovation_covariance is not positive definite");
@@ -160,14 +160,14 @@ struct Residual {
   std::vector<Term> terms;
   std::vector<int> observers;  // distinct observers of the terms
   bool chi2 = false;
-  Eigen::MatrixXd S_inv;       // chi2: inverse innovation covariance of the terms (scaled units)
-  Eigen::VectorXd S_diag, e;   // chi2: diagonal, scaled errors
-  Eigen::VectorXd S_inv_e;     // chi2: S^-1 e (preallocated: no allocation per sample)
-  Eigen::VectorXd inv_scale;   // chi2: per term 1 / output_scale
+  Eigen::MatrixXd S_inv;      // chi2: inverse innovation covariance of the terms (scaled units)
+  Eigen::VectorXd S_diag, e;  // chi2: diagonal, scaled errors
+  Eigen::VectorXd S_inv_e;    // chi2: S^-1 e (preallocated: no allocation per sample)
+  Eigen::VectorXd inv_scale;  // chi2: per term 1 / output_scale
   int smoothing = 1;
   bool collapse = false;
-  bool increments = false;     // collapse of the sensor's increments (CollapseSignal::kIncrement)
-  int seen_updates = 0;        // increments: updates so far, up to 2
+  bool increments = false;              // collapse of the sensor's increments (CollapseSignal::kIncrement)
+  int seen_updates = 0;                 // increments: updates so far, up to 2
   std::vector<double> last_y, last2_y;  // increments: per term, the previous two updates' readings
   std::vector<double> ring;
   int ring_head = 0, ring_count = 0;
@@ -216,9 +216,12 @@ std::vector<std::string> ResidualChannels(const Bank& bank, const MonitorConfig&
 
 std::string BankStructureName(BankStructure s) {
   switch (s) {
-    case BankStructure::kDedicated: return "dedicated";
-    case BankStructure::kGlobal: return "global";
-    case BankStructure::kGeneralized: return "generalized";
+    case BankStructure::kDedicated:
+      return "dedicated";
+    case BankStructure::kGlobal:
+      return "global";
+    case BankStructure::kGeneralized:
+      return "generalized";
   }
   return "?";
 }
@@ -232,9 +235,12 @@ BankStructure ParseBankStructure(const std::string& name) {
 
 std::string DetectorTypeName(DetectorType t) {
   switch (t) {
-    case DetectorType::kThreshold: return "threshold";
-    case DetectorType::kCusum: return "cusum";
-    case DetectorType::kGlr: return "glr";
+    case DetectorType::kThreshold:
+      return "threshold";
+    case DetectorType::kCusum:
+      return "cusum";
+    case DetectorType::kGlr:
+      return "glr";
   }
   return "?";
 }
@@ -246,9 +252,7 @@ DetectorType ParseDetectorType(const std::string& name) {
   throw MonitorConfigError("unknown detector '" + name + "' (threshold, cusum, glr)");
 }
 
-std::string CollapseSignalName(CollapseSignal s) {
-  return s == CollapseSignal::kIncrement ? "increment" : "error";
-}
+std::string CollapseSignalName(CollapseSignal s) { return s == CollapseSignal::kIncrement ? "increment" : "error"; }
 
 CollapseSignal ParseCollapseSignal(const std::string& name) {
   if (name == "increment") return CollapseSignal::kIncrement;
@@ -383,8 +387,7 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
     if (r.channel.empty()) throw MonitorConfigError("monitor: a residual has an empty channel name");
     if (IndexOf(channels, r.channel) >= 0)
       throw MonitorConfigError("monitor: residual channel '" + r.channel + "' appears twice");
-    if (spec.smoothing < 1)
-      throw MonitorConfigError("monitor: residual '" + r.channel + "': smoothing must be >= 1");
+    if (spec.smoothing < 1) throw MonitorConfigError("monitor: residual '" + r.channel + "': smoothing must be >= 1");
     const int ch_out = IndexOf(outputs, r.channel);
     std::vector<std::string> outs = spec.outputs;
     int observer_of_residual = -1;
@@ -424,8 +427,7 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
       t.output = o;
       t.observer = observer_of_residual >= 0 ? observer_of_residual : prediction_observer[o];
       t.model_output = st == BankStructure::kDedicated ? prediction_output[o] : o;
-      t.weight = spec.weights.empty() ? DefaultWeight(model_of_observer(t.observer), t.model_output)
-                                      : spec.weights[i];
+      t.weight = spec.weights.empty() ? DefaultWeight(model_of_observer(t.observer), t.model_output) : spec.weights[i];
       if (!(t.weight >= 0.0) || !std::isfinite(t.weight))
         throw MonitorConfigError("monitor: residual '" + r.channel + "': weights must be finite and >= 0");
       wsum += t.weight;
@@ -483,18 +485,17 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
       if (i < 0) throw MonitorConfigError("monitor: threshold for unknown residual channel '" + th.channel + "'");
       if (seen[i]) throw MonitorConfigError("monitor: two thresholds for channel '" + th.channel + "'");
       seen[i] = 1;
-      if (th.collapse_of && (!residuals[i].collapse ||
-                             (*th.collapse_of == CollapseSignal::kIncrement) != residuals[i].increments))
-        throw MonitorConfigError("monitor: the threshold of '" + th.channel + "' was calibrated on the collapse of " +
-                                 (*th.collapse_of == CollapseSignal::kIncrement ? "the sensor's increments"
-                                                                                : "the prediction error") +
-                                 ", but the residual is " +
-                                 (!residuals[i].collapse ? std::string("not a collapse residual")
-                                  : residuals[i].increments ? "the collapse of the sensor's increments"
-                                                            : "the collapse of the prediction error") +
-                                 ": calibrate again with this configuration");
-      if (!(th.threshold > 0.0))
-        throw MonitorConfigError("monitor: threshold of '" + th.channel + "' must be > 0");
+      if (th.collapse_of &&
+          (!residuals[i].collapse || (*th.collapse_of == CollapseSignal::kIncrement) != residuals[i].increments))
+        throw MonitorConfigError(
+            "monitor: the threshold of '" + th.channel + "' was calibrated on the collapse of " +
+            (*th.collapse_of == CollapseSignal::kIncrement ? "the sensor's increments" : "the prediction error") +
+            ", but the residual is " +
+            (!residuals[i].collapse    ? std::string("not a collapse residual")
+             : residuals[i].increments ? "the collapse of the sensor's increments"
+                                       : "the collapse of the prediction error") +
+            ": calibrate again with this configuration");
+      if (!(th.threshold > 0.0)) throw MonitorConfigError("monitor: threshold of '" + th.channel + "' must be > 0");
       if (!std::isfinite(th.mean) || !(th.stddev > 0.0) || !std::isfinite(th.stddev))
         throw MonitorConfigError("monitor: channel '" + th.channel + "' needs a finite mean and stddev > 0");
       residuals[i].has_threshold = true;
@@ -600,7 +601,8 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
   if (L.enabled) {
     for (int i = 0; i < 4; ++i) {
       if (!std::isfinite(env_vals[i]))
-        throw InputError(std::string("monitor: envelope ") + kEnvNames[i] + " is not finite at sample " + std::to_string(k));
+        throw InputError(std::string("monitor: envelope ") + kEnvNames[i] + " is not finite at sample " +
+                         std::to_string(k));
       if (env_vals[i] > env_lims[i]) now_inside = false;
     }
   }
@@ -640,7 +642,8 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
       if (generalized) {
         s = "every residual but " + r.channel + "'s detects";
       } else {
-        s = "s~ = " + Num(persistent(i)) + " > " + Num(r.threshold) + " (" + DetectorTypeName(config.detector.type) + ")";
+        s = "s~ = " + Num(persistent(i)) + " > " + Num(r.threshold) + " (" + DetectorTypeName(config.detector.type) +
+            ")";
       }
       if (r.chi2 && isolated[i] >= 0) s += "; largest normalized error: " + outputs[isolated[i]];
       return s;
@@ -720,7 +723,6 @@ std::vector<MonitorEvent> FdiMonitor::TakeEvents() {
   out.swap(impl_->events);
   return out;
 }
-
 
 // ---------------------------------------------------------------------------------------------------
 

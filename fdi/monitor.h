@@ -60,13 +60,14 @@
 ///   outputs observer j uses; channel j is declared when every residual but j's detects and j's does
 ///   not (one fault at a time).
 
-#include <Eigen/Dense>
+#include <cmath>
 #include <cstdint>
 #include <memory>
-#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include "fdi/errors.h"
 #include "fdi/model.h"
@@ -145,8 +146,8 @@ struct ChannelThreshold {
 /// The identification envelope (seed paper section 4.2). Limits on the navigation estimate.
 struct EnvelopeLimits {
   bool enabled = true;
-  double max_horizontal_speed = 10.0;         ///< m/s, |v_xy| in the world frame
-  double max_vertical_speed = 2.0;            ///< m/s, |v_z| in the world frame
+  double max_horizontal_speed = 10.0;                        ///< m/s, |v_xy| in the world frame
+  double max_vertical_speed = 2.0;                           ///< m/s, |v_z| in the world frame
   double max_pitch = 20.0 * 3.14159265358979323846 / 180.0;  ///< rad, |pitch|
   double max_roll = 10.0 * 3.14159265358979323846 / 180.0;   ///< rad, |roll|
 };
@@ -166,10 +167,10 @@ inline EnvelopeSample MakeEnvelopeSample(double v_north, double v_east, double v
 
 struct MonitorConfig {
   BankStructure structure = BankStructure::kDedicated;
-  std::vector<ResidualSpec> residuals;        ///< empty: one per output of the bank, default weights
+  std::vector<ResidualSpec> residuals;  ///< empty: one per output of the bank, default weights
   DetectorParams detector;
-  std::vector<ChannelThreshold> thresholds;   ///< one per residual; empty: nothing is ever declared
-                                              ///< (calibration mode: statistics only)
+  std::vector<ChannelThreshold> thresholds;  ///< one per residual; empty: nothing is ever declared
+                                             ///< (calibration mode: statistics only)
   EnvelopeLimits envelope;
   double warmup_s = 1.0;  ///< s from the first sample during which nothing is declared
   double clear_s = 1.0;   ///< s the statistic must stay at or below the threshold to clear an alarm

@@ -27,9 +27,8 @@ void CheckShapes(const std::vector<Experiment>& experiments) {
     const Experiment& ex = experiments[e];
     if (ex.u.rows() != m || ex.y.rows() != q || ex.u.cols() != ex.y.cols()) {
       std::ostringstream os;
-      os << "OKID: experiment " << e << " has u " << ex.u.rows() << "x" << ex.u.cols() << " and y "
-         << ex.y.rows() << "x" << ex.y.cols() << ", expected " << m << " and " << q
-         << " rows with equal sample counts";
+      os << "OKID: experiment " << e << " has u " << ex.u.rows() << "x" << ex.u.cols() << " and y " << ex.y.rows()
+         << "x" << ex.y.cols() << ", expected " << m << " and " << q << " rows with equal sample counts";
       throw InputError(os.str());
     }
   }
@@ -60,8 +59,7 @@ void AccumulateGram(const Eigen::MatrixXd& v, int p, Eigen::MatrixXd& gram) {
   }
   for (int i = 1; i <= p; ++i) {
     for (int j = i; j <= p; ++j) {
-      g.block(d * i, d * j, d, d) = g.block(d * (i - 1), d * (j - 1), d, d) +
-                                    v.col(p - i) * v.col(p - j).transpose() -
+      g.block(d * i, d * j, d, d) = g.block(d * (i - 1), d * (j - 1), d, d) + v.col(p - i) * v.col(p - j).transpose() -
                                     v.col(n - i) * v.col(n - j).transpose();
     }
   }
@@ -72,8 +70,7 @@ void AccumulateGram(const Eigen::MatrixXd& v, int p, Eigen::MatrixXd& gram) {
 }
 
 // Regression row phi_k (size r) followed by y_k (size q), written into out.
-void FillRow(const Eigen::MatrixXd& v, int m, int q, int p, Eigen::Index k,
-             Eigen::Ref<Eigen::VectorXd> out) {
+void FillRow(const Eigen::MatrixXd& v, int m, int q, int p, Eigen::Index k, Eigen::Ref<Eigen::VectorXd> out) {
   const int d = m + q;
   out.head(m) = v.col(k).head(m);
   for (int j = 1; j <= p; ++j) out.segment(m + d * (j - 1), d) = v.col(k - j);
@@ -118,13 +115,11 @@ Solution SolveNormal(const std::vector<Eigen::MatrixXd>& vs, int m, int q, int p
   const Eigen::MatrixXd& W = eig.eigenvectors();
   const Eigen::MatrixXd theta_s = ((S * s.asDiagonal()) * W) * inv.asDiagonal() * W.transpose();
   sol.theta = theta_s * s.asDiagonal();
-  sol.residual_ss = Syy - sol.theta * S.transpose() - S * sol.theta.transpose() +
-                    sol.theta * R * sol.theta.transpose();
+  sol.residual_ss = Syy - sol.theta * S.transpose() - S * sol.theta.transpose() + sol.theta * R * sol.theta.transpose();
   return sol;
 }
 
-Solution SolveBlockedQr(const std::vector<Eigen::MatrixXd>& vs, int m, int q, int p, double tol,
-                        int block_rows) {
+Solution SolveBlockedQr(const std::vector<Eigen::MatrixXd>& vs, int m, int q, int p, double tol, int block_rows) {
   const int d = m + q;
   const int r = m + d * p;
   const int w = r + q;
@@ -179,8 +174,8 @@ Solution SolveBlockedQr(const std::vector<Eigen::MatrixXd>& vs, int m, int q, in
 // Mean over outputs and samples (k >= skip of each experiment) of the squared one-step prediction
 // error of the predictor x+ = A x + B u + K (y - C x - D u), x_0 = 0.
 double OneStepMeanSquare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
-                         const Eigen::MatrixXd& D, const Eigen::MatrixXd& K,
-                         const std::vector<Experiment>& experiments, int skip) {
+                         const Eigen::MatrixXd& D, const Eigen::MatrixXd& K, const std::vector<Experiment>& experiments,
+                         int skip) {
   const Eigen::MatrixXd Af = A - K * C, Bf = B - K * D;
   double sum = 0.0, count = 0.0;
   for (const auto& ex : experiments) {
@@ -198,8 +193,7 @@ double OneStepMeanSquare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, con
 
 }  // namespace
 
-void CheckInputExcitation(const std::vector<Experiment>& experiments,
-                          const std::vector<std::string>& input_names) {
+void CheckInputExcitation(const std::vector<Experiment>& experiments, const std::vector<std::string>& input_names) {
   CheckShapes(experiments);
   const Eigen::Index m = experiments.front().u.rows();
   long long n = 0;
@@ -222,13 +216,12 @@ void CheckInputExcitation(const std::vector<Experiment>& experiments,
     if (!(sd(i) > floor)) {
       std::ostringstream os;
       os.precision(10);
-      os << "input " << InputLabel(input_names, static_cast<int>(i)) << " never moved (constant "
-         << mean(i) << " over all " << n
+      os << "input " << InputLabel(input_names, static_cast<int>(i)) << " never moved (constant " << mean(i)
+         << " over all " << n
          << " identification samples), so its effect cannot be identified; hint: remove it from "
             "--inputs or use data in which it is excited";
-      throw ConstantInputError(os.str(), i < static_cast<Eigen::Index>(input_names.size())
-                                             ? input_names[i]
-                                             : "input " + std::to_string(i));
+      throw ConstantInputError(
+          os.str(), i < static_cast<Eigen::Index>(input_names.size()) ? input_names[i] : "input " + std::to_string(i));
     }
   }
   if (m < 2) return;
@@ -283,8 +276,8 @@ ObserverMarkovParameters EstimateObserverMarkov(const std::vector<Experiment>& e
   if (rows <= r) {
     std::ostringstream os;
     os << "OKID needs more regression rows than unknowns: " << rows << " rows (samples minus p = " << p
-       << " per experiment) for " << r << " unknowns per output (m + (m+q) p with m = " << m
-       << ", q = " << q << "); hint: use at least " << (r + 1 + p * static_cast<long long>(experiments.size()))
+       << " per experiment) for " << r << " unknowns per output (m + (m+q) p with m = " << m << ", q = " << q
+       << "); hint: use at least " << (r + 1 + p * static_cast<long long>(experiments.size()))
        << " samples in total or a smaller --markov";
     throw TooFewSamplesError(os.str());
   }
@@ -311,8 +304,7 @@ std::vector<Eigen::MatrixXd> SystemMarkovParameters(const ObserverMarkovParamete
   Y.reserve(std::max(count, 0) + 1);
   Y.push_back(obs.D);
   for (int k = 1; k <= count; ++k) {
-    Eigen::MatrixXd yk = k <= p ? Eigen::MatrixXd(obs.Ybar[k - 1].leftCols(m))
-                                : Eigen::MatrixXd::Zero(q, m);
+    Eigen::MatrixXd yk = k <= p ? Eigen::MatrixXd(obs.Ybar[k - 1].leftCols(m)) : Eigen::MatrixXd::Zero(q, m);
     // Y2_i = -Ybar_i(:, m:) ; Y_k -= Y2_i Y_{k-i}, i = 1..min(k, p)
     for (int i = 1; i <= std::min(k, p); ++i) yk.noalias() += obs.Ybar[i - 1].rightCols(q) * Y[k - i];
     Y.push_back(std::move(yk));
@@ -320,17 +312,14 @@ std::vector<Eigen::MatrixXd> SystemMarkovParameters(const ObserverMarkovParamete
   return Y;
 }
 
-std::vector<Eigen::MatrixXd> ObserverGainMarkovParameters(const ObserverMarkovParameters& obs,
-                                                          int count) {
+std::vector<Eigen::MatrixXd> ObserverGainMarkovParameters(const ObserverMarkovParameters& obs, int count) {
   const int p = obs.p;
   const Eigen::Index q = obs.D.rows();
   std::vector<Eigen::MatrixXd> Yo;  // Yo[k-1] = Yo_k
   Yo.reserve(std::max(count, 0));
   for (int k = 1; k <= count; ++k) {
-    Eigen::MatrixXd yk = k <= p ? Eigen::MatrixXd(-obs.Ybar[k - 1].rightCols(q))
-                                : Eigen::MatrixXd::Zero(q, q);
-    for (int i = 1; i <= std::min(k - 1, p); ++i)
-      yk.noalias() += obs.Ybar[i - 1].rightCols(q) * Yo[k - i - 1];
+    Eigen::MatrixXd yk = k <= p ? Eigen::MatrixXd(-obs.Ybar[k - 1].rightCols(q)) : Eigen::MatrixXd::Zero(q, q);
+    for (int i = 1; i <= std::min(k - 1, p); ++i) yk.noalias() += obs.Ybar[i - 1].rightCols(q) * Yo[k - i - 1];
     Yo.push_back(std::move(yk));
   }
   return Yo;
@@ -367,8 +356,8 @@ Realization RealizeEra(const std::vector<Eigen::MatrixXd>& Y, int order, const E
   if (o.method == RealizationMethod::kEraDc && (o.dc_blocks < 0 || o.dc_spacing < 1))
     throw OptionError("ERA-DC: need dc_blocks >= 0 and dc_spacing >= 1");
   if (static_cast<int>(Y.size()) < EraMarkovCount(o) + 1)
-    throw IdentificationError("ERA: " + std::to_string(EraMarkovCount(o) + 1) +
-                              " Markov parameters needed, " + std::to_string(Y.size()) + " given");
+    throw IdentificationError("ERA: " + std::to_string(EraMarkovCount(o) + 1) + " Markov parameters needed, " +
+                              std::to_string(Y.size()) + " given");
   const Eigen::Index q = Y[0].rows();
   const Eigen::Index m = Y[0].cols();
   const int a = o.rows, b = o.cols;
@@ -391,8 +380,8 @@ Realization RealizeEra(const std::vector<Eigen::MatrixXd>& Y, int order, const E
                               std::to_string(full) + "; hint: increase --markov");
   if (!(sv0 > 0.0) || !(out.hankel_singular_values(n - 1) > 1e-14 * sv0)) {
     std::ostringstream os;
-    os << "ERA: order " << n << " exceeds the numerical rank of the Hankel matrix (singular value "
-       << n << " is " << (sv0 > 0 ? out.hankel_singular_values(n - 1) / sv0 : 0.0)
+    os << "ERA: order " << n << " exceeds the numerical rank of the Hankel matrix (singular value " << n << " is "
+       << (sv0 > 0 ? out.hankel_singular_values(n - 1) / sv0 : 0.0)
        << " of the largest); hint: choose a smaller --order or --order auto";
     throw IdentificationError(os.str());
   }
@@ -455,14 +444,13 @@ Eigen::MatrixXd ObserverGainFromMarkov(const Eigen::MatrixXd& A, const Eigen::Ma
   return svd.solve(Z);
 }
 
-Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C,
-                                    const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
+Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, const Eigen::MatrixXd& Q,
+                                    const Eigen::MatrixXd& R) {
   return KalmanPredictorGain(A, C, Q, R, Eigen::MatrixXd::Zero(A.rows(), C.rows()));
 }
 
-Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C,
-                                    const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
-                                    const Eigen::MatrixXd& S) {
+Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, const Eigen::MatrixXd& Q,
+                                    const Eigen::MatrixXd& R, const Eigen::MatrixXd& S) {
   const Eigen::Index q = C.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(q, q);
   auto gain = [&](const Eigen::MatrixXd& P) {
@@ -480,8 +468,9 @@ Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::Matri
     if (!P.allFinite()) break;
     if (change <= 1e-13 * std::max(P.norm(), Q.norm())) return gain(P);
   }
-  throw IdentificationError("Kalman predictor gain: the Riccati recursion did not converge "
-                            "(the identified (A, C) may not be detectable)");
+  throw IdentificationError(
+      "Kalman predictor gain: the Riccati recursion did not converge "
+      "(the identified (A, C) may not be detectable)");
 }
 
 OkidResult Okid(const std::vector<Experiment>& experiments, const OkidOptions& options,
@@ -507,8 +496,7 @@ OkidResult Okid(const std::vector<Experiment>& experiments, const OkidOptions& o
     era.max_order = std::min(era.max_order, full - 1 > 0 ? full - 1 : 1);
   }
   if (options.order > p * q) {
-    throw OptionError("OKID: order " + std::to_string(options.order) + " exceeds p q = " +
-                      std::to_string(p * q) +
+    throw OptionError("OKID: order " + std::to_string(options.order) + " exceeds p q = " + std::to_string(p * q) +
                       ", the most an observer from p Markov parameters can support; hint: increase --markov");
   }
   out.system_markov = SystemMarkovParameters(out.observer_markov, EraMarkovCount(era));
@@ -536,16 +524,15 @@ OkidResult Okid(const std::vector<Experiment>& experiments, const OkidOptions& o
     std::vector<Eigen::MatrixXd> candidates;
     try {
       const double eps = kRiccatiRegularization * Re.trace() / q + 1e-12;
-      candidates.push_back(KalmanPredictorGain(out.A, out.C, K0 * Re * K0.transpose() + eps * In,
-                                               Re + eps * Iq, K0 * Re));
+      candidates.push_back(
+          KalmanPredictorGain(out.A, out.C, K0 * Re * K0.transpose() + eps * In, Re + eps * Iq, K0 * Re));
     } catch (const IdentificationError&) {
     }
     // A second candidate that does not trust G at all: the Kalman gain for process noise entering
     // like the inputs, Q = B B^T (scaled inputs have unit variance), R = Re. Keep whichever predicts
     // the identification data better one step ahead (the criterion OKID's regression minimizes).
     try {
-      candidates.push_back(KalmanPredictorGain(out.A, out.C, out.B * out.B.transpose() + 1e-6 * In,
-                                               Re + 1e-6 * Iq));
+      candidates.push_back(KalmanPredictorGain(out.A, out.C, out.B * out.B.transpose() + 1e-6 * In, Re + 1e-6 * Iq));
     } catch (const IdentificationError&) {
       if (candidates.empty()) throw;
     }

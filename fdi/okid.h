@@ -36,9 +36,10 @@
 /// truncated solve. Deficiency in the input rows (an input that never moved, or two inputs that are
 /// proportional) is the user's error: CheckInputExcitation throws ConstantInputError naming the input.
 
-#include <Eigen/Dense>
 #include <string>
 #include <vector>
+
+#include <Eigen/Dense>
 
 namespace helisim::fdi {
 
@@ -64,19 +65,18 @@ struct LeastSquaresOptions {
 /// Observer Markov parameters and regression diagnostics.
 struct ObserverMarkovParameters {
   int p = 0;
-  Eigen::MatrixXd D;                   ///< q x m, Y_bar_0
-  std::vector<Eigen::MatrixXd> Ybar;   ///< Ybar[k-1] = Y_bar_k, q x (m+q), k = 1..p
-  int regression_size = 0;             ///< r = m + (m+q) p
-  int regression_rank = 0;             ///< numerical rank retained by the solve
-  long long rows = 0;                  ///< regression rows (sum over experiments of N_e - p)
-  Eigen::MatrixXd residual_covariance; ///< q x q, (1/rows) sum eps eps^T of the regression
+  Eigen::MatrixXd D;                    ///< q x m, Y_bar_0
+  std::vector<Eigen::MatrixXd> Ybar;    ///< Ybar[k-1] = Y_bar_k, q x (m+q), k = 1..p
+  int regression_size = 0;              ///< r = m + (m+q) p
+  int regression_rank = 0;              ///< numerical rank retained by the solve
+  long long rows = 0;                   ///< regression rows (sum over experiments of N_e - p)
+  Eigen::MatrixXd residual_covariance;  ///< q x q, (1/rows) sum eps eps^T of the regression
 };
 
 /// Throws ConstantInputError if an input row of the data never moved (std == 0 over all experiments)
 /// or if the inputs are numerically collinear (smallest eigenvalue of their correlation matrix below
 /// 1e-10); the message names the input. `input_names` may be empty (then "input <index>").
-void CheckInputExcitation(const std::vector<Experiment>& experiments,
-                          const std::vector<std::string>& input_names);
+void CheckInputExcitation(const std::vector<Experiment>& experiments, const std::vector<std::string>& input_names);
 
 /// Observer Markov parameters by least squares (eqs. 3.8-3.11) over all experiments.
 /// Throws TooFewSamplesError if the rows do not outnumber the unknowns r, OptionError if p < 1,
@@ -92,8 +92,7 @@ std::vector<Eigen::MatrixXd> SystemMarkovParameters(const ObserverMarkovParamete
 /// Observer-gain Markov parameters Yo_1..Yo_count (Yo_k = C A^{k-1} G), each q x q:
 ///   Yo_1 = Y2_1,  Yo_k = Y2_k - sum_{i=1..k-1} Y2_i Yo_{k-i}  (k <= p),  -sum_{i=1..p} Y2_i Yo_{k-i} (k > p).
 /// Returns count matrices (index 0 holds Yo_1).
-std::vector<Eigen::MatrixXd> ObserverGainMarkovParameters(const ObserverMarkovParameters& obs,
-                                                          int count);
+std::vector<Eigen::MatrixXd> ObserverGainMarkovParameters(const ObserverMarkovParameters& obs, int count);
 
 /// Realization (A, B, C, D) and the Hankel singular values.
 struct Realization {
@@ -128,11 +127,11 @@ int ChooseOrderLargestGap(const Eigen::VectorXd& singular_values, int max_order)
 /// Throws IdentificationError if the order exceeds the Hankel rank or Y is too short.
 struct EraOptions {
   RealizationMethod method = RealizationMethod::kEra;
-  int rows = 0;           ///< alpha, block rows of H (required > 0)
-  int cols = 0;           ///< beta, block columns of H (required > 0)
-  int dc_blocks = 1;      ///< xi = zeta, ERA-DC only
-  int dc_spacing = 1;     ///< tau, ERA-DC only
-  int max_order = 0;      ///< bound for the automatic order (see above)
+  int rows = 0;        ///< alpha, block rows of H (required > 0)
+  int cols = 0;        ///< beta, block columns of H (required > 0)
+  int dc_blocks = 1;   ///< xi = zeta, ERA-DC only
+  int dc_spacing = 1;  ///< tau, ERA-DC only
+  int max_order = 0;   ///< bound for the automatic order (see above)
 };
 
 /// Number of system Markov parameters beyond Y_0 that RealizeEra needs: alpha + beta (+ 2 xi tau for
@@ -150,14 +149,13 @@ Eigen::MatrixXd ObserverGainFromMarkov(const Eigen::MatrixXd& A, const Eigen::Ma
 /// covariance Q (n x n) and measurement noise covariance R (q x q), P from the discrete algebraic
 /// Riccati equation P = A P A^T + Q - K (C P C^T + R) K^T (solved by iterating the Riccati
 /// recursion). Throws IdentificationError if it does not converge.
-Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C,
-                                    const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R);
+Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, const Eigen::MatrixXd& Q,
+                                    const Eigen::MatrixXd& R);
 
 /// The same with correlated process and measurement noise, S = E[w v^T] (n x q):
 /// K = (A P C^T + S) (C P C^T + R)^-1, P = A P A^T + Q - K (C P C^T + R) K^T.
-Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C,
-                                    const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
-                                    const Eigen::MatrixXd& S);
+Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, const Eigen::MatrixXd& Q,
+                                    const Eigen::MatrixXd& R, const Eigen::MatrixXd& S);
 
 /// Options of the whole OKID chain.
 struct OkidOptions {
@@ -167,8 +165,8 @@ struct OkidOptions {
   int hankel_rows = 0;         ///< alpha (block rows); <= 0: p
   int hankel_cols = 0;         ///< beta (block columns); <= 0: p
   RealizationMethod realization = RealizationMethod::kEra;
-  int dc_blocks = 1;           ///< ERA-DC xi = zeta
-  int dc_spacing = 1;          ///< ERA-DC tau
+  int dc_blocks = 1;   ///< ERA-DC xi = zeta
+  int dc_spacing = 1;  ///< ERA-DC tau
   LeastSquaresOptions least_squares;
 };
 
@@ -180,7 +178,7 @@ struct OkidResult {
   Eigen::VectorXd hankel_singular_values;
   int order = 0;
   ObserverMarkovParameters observer_markov;
-  std::vector<Eigen::MatrixXd> system_markov;        ///< Y_0..Y_{EraMarkovCount}
+  std::vector<Eigen::MatrixXd> system_markov;         ///< Y_0..Y_{EraMarkovCount}
   std::vector<Eigen::MatrixXd> observer_gain_markov;  ///< Yo_1..Yo_p
   /// Spectral radius of A + G C from pinv(O) [Yo]. On (nearly) noise-free data the observer Markov
   /// parameters are not unique (q p > n) and the minimum-norm solution need not correspond to an

@@ -1,22 +1,22 @@
 // Import of real logs: maps (YAML), the CSV folder reader, airborne segments, the causal resampler.
 #include "logs/log_import.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <cerrno>
-#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <set>
 #include <sstream>
+
+#include <yaml-cpp/yaml.h>
 
 #include "common/strict_yaml.h"
 
@@ -24,8 +24,8 @@ namespace helisim::logs {
 namespace {
 
 namespace fs = std::filesystem;
-using ulog::ULogContents;
 using ulog::TopicSeries;
+using ulog::ULogContents;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -81,14 +81,17 @@ std::string Str(const YAML::Node& parent, const char* k, const std::string& orig
 double Num(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
   return Num(Need(parent, k, origin, key), origin, key);
 }
-std::vector<std::string> StrList(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+std::vector<std::string> StrList(const YAML::Node& parent, const char* k, const std::string& origin,
+                                 const std::string& key) {
   return StrList(Need(parent, k, origin, key), origin, key);
 }
-std::array<std::string, 3> Str3(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
+std::array<std::string, 3> Str3(const YAML::Node& parent, const char* k, const std::string& origin,
+                                const std::string& key) {
   return Str3(Need(parent, k, origin, key), origin, key);
 }
 
-void CheckKeys(const YAML::Node& n, const std::string& origin, const std::string& what, std::initializer_list<const char*> keys) {
+void CheckKeys(const YAML::Node& n, const std::string& origin, const std::string& what,
+               std::initializer_list<const char*> keys) {
   if (!n.IsMap()) throw LogMapError(Where(n, origin, what) + ": expected a mapping");
   for (const auto& kv : n) {
     const std::string k = kv.first.as<std::string>();
@@ -175,7 +178,8 @@ std::vector<std::pair<std::uint64_t, double>> StateSamples(const ULogContents& l
     if (!ts || ts->rows() == 0) continue;
     const int j = ts->FieldIndex(s.field);
     if (j < 0) continue;
-    for (std::size_t i = 0; i < ts->rows(); ++i) out.emplace_back(ts->timestamp_us[i], ts->at(i, static_cast<std::size_t>(j)));
+    for (std::size_t i = 0; i < ts->rows(); ++i)
+      out.emplace_back(ts->timestamp_us[i], ts->at(i, static_cast<std::size_t>(j)));
     std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     return out;
   }
@@ -228,7 +232,8 @@ Steps AirborneSteps(const ULogContents& log, const AirborneSpec& spec, std::stri
     const auto s = StateSamples(log, *spec.airborne_when);
     if (!s.empty()) {
       note_end(s);
-      if (method) *method = "land detector (" + spec.airborne_when->topics.front() + "." + spec.airborne_when->field + ")";
+      if (method)
+        *method = "land detector (" + spec.airborne_when->topics.front() + "." + spec.airborne_when->field + ")";
       return ToSteps(s, state_pred(*spec.airborne_when));
     }
   }
@@ -252,8 +257,9 @@ Steps AirborneSteps(const ULogContents& log, const AirborneSpec& spec, std::stri
     }
   }
   std::ostringstream mm;
-  if (spec.altitude) mm << "altitude " << spec.altitude->topics.front() << "." << spec.altitude->field << " > "
-                        << (spec.ground_is_zero ? "0" : "first sample") << " + " << spec.margin_m << " m";
+  if (spec.altitude)
+    mm << "altitude " << spec.altitude->topics.front() << "." << spec.altitude->field << " > "
+       << (spec.ground_is_zero ? "0" : "first sample") << " + " << spec.margin_m << " m";
   if (armed && alt) {
     if (method) *method = "armed (" + spec.armed->topics.front() + "." + spec.armed->field + ") and " + mm.str();
     return And(*armed, *alt);
@@ -316,7 +322,8 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
     throw LogMapError(origin + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
   }
   try {
-    CheckKeys(root, origin, "map", {"name", "description", "priority", "source", "requires", "rate_group", "groups", "labels", "airborne"});
+    CheckKeys(root, origin, "map",
+              {"name", "description", "priority", "source", "requires", "rate_group", "groups", "labels", "airborne"});
     LogMap m;
     m.origin = origin;
     m.name = Str(root, "name", origin, "name");
@@ -329,7 +336,8 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
     if (root["rate_group"]) m.rate_group = Str(root, "rate_group", origin, "rate_group");
     const YAML::Node groups = root["groups"];
     if (!groups || !groups.IsSequence() || groups.size() == 0)
-      throw LogMapError((groups ? Where(groups, origin, "groups") : Where(root, origin, "groups")) + ": must be a non-empty list");
+      throw LogMapError((groups ? Where(groups, origin, "groups") : Where(root, origin, "groups")) +
+                        ": must be a non-empty list");
     std::set<std::string> names;
     auto add_name = [&](const std::string& n, const YAML::Node& at, const std::string& key) {
       if (!names.insert(n).second) throw LogMapError(Where(at, origin, key) + ": column '" + n + "' defined twice");
@@ -337,7 +345,8 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
     for (std::size_t gi = 0; gi < groups.size(); ++gi) {
       const YAML::Node g = groups[gi];
       const std::string gk = "groups[" + std::to_string(gi) + "]";
-      CheckKeys(g, origin, gk, {"group", "topic", "instance", "flag", "optional", "channels", "vectors", "geodetic", "valid"});
+      CheckKeys(g, origin, gk,
+                {"group", "topic", "instance", "flag", "optional", "channels", "vectors", "geodetic", "valid"});
       MapGroup mg;
       mg.group = Str(g, "group", origin, gk + ".group");
       mg.topics = StrList(g, "topic", origin, gk + ".topic");
@@ -357,7 +366,8 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
           if (c["offset"]) ch.offset = Num(c, "offset", origin, ck + ".offset");
           if (c["transform"]) ch.transform = Str(c, "transform", origin, ck + ".transform");
           if (!ch.transform.empty() && ch.transform != "pressure_to_altitude")
-            throw LogMapError(Where(c["transform"], origin, ck + ".transform") + ": unknown transform (known: pressure_to_altitude)");
+            throw LogMapError(Where(c["transform"], origin, ck + ".transform") +
+                              ": unknown transform (known: pressure_to_altitude)");
           add_name(ch.name, c, ck + ".name");
           mg.channels.push_back(ch);
         }
@@ -372,10 +382,15 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
           mv.fields = Str3(v, "fields", origin, vk + ".fields");
           mv.scale = Scale(v, origin, vk);
           const std::string fr = v["frame"] ? Str(v, "frame", origin, vk + ".frame") : "same";
-          if (fr == "same") mv.frame = VectorFrame::kSame;
-          else if (fr == "flu_to_frd") mv.frame = VectorFrame::kFluToFrd;
-          else if (fr == "enu_to_ned") mv.frame = VectorFrame::kEnuToNed;
-          else throw LogMapError(Where(v["frame"], origin, vk + ".frame") + ": '" + fr + "' (known: same, flu_to_frd, enu_to_ned)");
+          if (fr == "same")
+            mv.frame = VectorFrame::kSame;
+          else if (fr == "flu_to_frd")
+            mv.frame = VectorFrame::kFluToFrd;
+          else if (fr == "enu_to_ned")
+            mv.frame = VectorFrame::kEnuToNed;
+          else
+            throw LogMapError(Where(v["frame"], origin, vk + ".frame") + ": '" + fr +
+                              "' (known: same, flu_to_frd, enu_to_ned)");
           for (const auto& n : mv.names) add_name(n, v, vk + ".names");
           mg.vectors.push_back(mv);
         }
@@ -423,7 +438,8 @@ LogMap ParseLogMap(const std::string& text, const std::string& origin) {
     if (root["airborne"]) {
       const YAML::Node a = root["airborne"];
       CheckKeys(a, origin, "airborne", {"airborne_when", "armed", "altitude"});
-      if (a["airborne_when"]) m.airborne.airborne_when = ParseState(a["airborne_when"], origin, "airborne.airborne_when");
+      if (a["airborne_when"])
+        m.airborne.airborne_when = ParseState(a["airborne_when"], origin, "airborne.airborne_when");
       if (a["armed"]) m.airborne.armed = ParseState(a["armed"], origin, "airborne.armed");
       if (a["altitude"]) {
         const YAML::Node h = a["altitude"];
@@ -495,7 +511,8 @@ ULogContents ReadCsvFolder(const std::string& dir) {
     }
     const auto header = SplitCsv(line);
     if (header.empty() || header[0] != "%time") {
-      c.summary.skipped.push_back({1, line.size(), f.filename().string() + ":1: first column is not %time; file skipped"});
+      c.summary.skipped.push_back(
+          {1, line.size(), f.filename().string() + ":1: first column is not %time; file skipped"});
       continue;
     }
     TopicSeries ts;
@@ -511,12 +528,13 @@ ULogContents ReadCsvFolder(const std::string& dir) {
       errno = 0;
       const long long ns = std::strtoll(tb, &te, 10);
       if (cells.size() != header.size() || te == tb || *te != '\0' || errno != 0 || ns < 0) {
-        ulog::SkippedRegion r{lineno, line.size(),
-                        f.filename().string() + ":" + std::to_string(lineno) +
-                            (cells.size() != header.size()
-                                 ? ": " + std::to_string(cells.size()) + " fields, header has " + std::to_string(header.size())
-                                 : ": bad %time '" + cells[0] + "'") +
-                            "; row skipped"};
+        ulog::SkippedRegion r{
+            lineno, line.size(),
+            f.filename().string() + ":" + std::to_string(lineno) +
+                (cells.size() != header.size()
+                     ? ": " + std::to_string(cells.size()) + " fields, header has " + std::to_string(header.size())
+                     : ": bad %time '" + cells[0] + "'") +
+                "; row skipped"};
         c.summary.skipped.push_back(r);
         continue;
       }
@@ -525,7 +543,8 @@ ULogContents ReadCsvFolder(const std::string& dir) {
     }
     auto fmt = std::make_shared<ulog::Format>();
     fmt->name = ts.topic;
-    for (std::size_t j = 0; j < ts.fields.size(); ++j) fmt->fields.push_back({ts.fields[j], ulog::BaseType::kDouble, 8 * j});
+    for (std::size_t j = 0; j < ts.fields.size(); ++j)
+      fmt->fields.push_back({ts.fields[j], ulog::BaseType::kDouble, 8 * j});
     ULogContents::TopicInfo ti;
     ti.sub.topic = ts.topic;
     ti.sub.format = fmt;
@@ -669,8 +688,9 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
     }
     const TopicSeries* ts = log.Find(topic, static_cast<std::uint8_t>(g.instance));
     if (!ts || ts->rows() == 0) throw InputError(origin + ": topic '" + topic + "' was not kept while reading");
-    out.notes.push_back("group '" + g.group + "': " + topic + (g.instance ? " instance " + std::to_string(g.instance) : "") +
-                        ", " + std::to_string(ts->rows()) + " samples");
+    out.notes.push_back("group '" + g.group + "': " + topic +
+                        (g.instance ? " instance " + std::to_string(g.instance) : "") + ", " +
+                        std::to_string(ts->rows()) + " samples");
     G gg;
     gg.spec = &g;
     auto col = [&](const std::string& f) { return static_cast<std::size_t>(ts->FieldIndex(f)); };
@@ -679,7 +699,8 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
     if (g.geodetic) gg.names.insert(gg.names.end(), g.geodetic->names.begin(), g.geodetic->names.end());
     std::vector<std::size_t> order(ts->rows());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ts->timestamp_us[a] < ts->timestamp_us[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return ts->timestamp_us[a] < ts->timestamp_us[b]; });
     bool have_ref = false;
     double lat0 = 0, lon0 = 0, h0 = 0, rm = 0, rn = 0;
     const std::size_t vcol = g.valid_field.empty() ? 0 : col(g.valid_field);
@@ -712,9 +733,15 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
         const auto& vc = vector_col[vi];
         const double a = v.scale * ts->at(i, vc[0]), b = v.scale * ts->at(i, vc[1]), cc = v.scale * ts->at(i, vc[2]);
         switch (v.frame) {
-          case VectorFrame::kSame: gg.v.insert(gg.v.end(), {a, b, cc}); break;
-          case VectorFrame::kFluToFrd: gg.v.insert(gg.v.end(), {a, -b, -cc}); break;
-          case VectorFrame::kEnuToNed: gg.v.insert(gg.v.end(), {b, a, -cc}); break;
+          case VectorFrame::kSame:
+            gg.v.insert(gg.v.end(), {a, b, cc});
+            break;
+          case VectorFrame::kFluToFrd:
+            gg.v.insert(gg.v.end(), {a, -b, -cc});
+            break;
+          case VectorFrame::kEnuToNed:
+            gg.v.insert(gg.v.end(), {b, a, -cc});
+            break;
         }
       }
       if (g.geodetic) {
@@ -730,8 +757,8 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
           const double s = std::sin(lat0), w = std::sqrt(1.0 - e2 * s * s);
           rn = a_e / w;
           rm = a_e * (1.0 - e2) / (w * w * w);
-          out.notes.push_back("group '" + g.group + "': NED origin at the first fix lat " + ToChars(lat0 / deg) + " deg, lon " +
-                              ToChars(lon0 / deg) + " deg, alt " + ToChars(h0) + " m");
+          out.notes.push_back("group '" + g.group + "': NED origin at the first fix lat " + ToChars(lat0 / deg) +
+                              " deg, lon " + ToChars(lon0 / deg) + " deg, alt " + ToChars(h0) + " m");
         }
         double dlon = lon - lon0;
         if (dlon > M_PI) dlon -= 2 * M_PI;
@@ -739,8 +766,9 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
         gg.v.insert(gg.v.end(), {(lat - lat0) * (rm + h0), dlon * (rn + h0) * std::cos(lat0), -(h - h0)});
       }
     }
-    if (ignored) out.notes.push_back("group '" + g.group + "': " + std::to_string(ignored) + " samples with " + g.valid_field +
-                                     " < " + ToChars(g.valid_min) + " ignored");
+    if (ignored)
+      out.notes.push_back("group '" + g.group + "': " + std::to_string(ignored) + " samples with " + g.valid_field +
+                          " < " + ToChars(g.valid_min) + " ignored");
     if (gg.t.empty()) {
       if (g.optional) {
         out.notes.push_back("group '" + g.group + "' left out: no valid sample");
@@ -765,9 +793,11 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
     if (!rg) rg = &gs.front();
     if (rg->t.size() < 2 || rg->t.back() == rg->t.front())
       throw InputError(origin + ": group '" + rg->spec->group + "' has too few samples to derive a rate; pass --rate");
-    const double mean = static_cast<double>(rg->t.size() - 1) / (static_cast<double>(rg->t.back() - rg->t.front()) * 1e-6);
+    const double mean =
+        static_cast<double>(rg->t.size() - 1) / (static_cast<double>(rg->t.back() - rg->t.front()) * 1e-6);
     rate = NiceRate(mean);
-    out.notes.push_back("rate " + ToChars(rate) + " Hz from the mean rate " + ToChars(mean) + " Hz of group '" + rg->spec->group + "'");
+    out.notes.push_back("rate " + ToChars(rate) + " Hz from the mean rate " + ToChars(mean) + " Hz of group '" +
+                        rg->spec->group + "'");
   }
   out.rate_hz = rate;
   double t_first = 0, t_last = std::numeric_limits<double>::infinity();

@@ -72,11 +72,11 @@ struct MapGroup {
   std::vector<std::string> topics;  ///< alternatives: the first present in the log is used
   int instance = 0;                 ///< multi_id of a multi-instance ULog topic
   bool flag = false;
-  bool optional = false;            ///< a missing topic does not rule the map out (the group is left out)
+  bool optional = false;  ///< a missing topic does not rule the map out (the group is left out)
   std::vector<MapChannel> channels;
   std::vector<MapVector> vectors;
   std::optional<MapGeodetic> geodetic;
-  std::string valid_field;          ///< samples with valid_field < valid_min are ignored ("": none)
+  std::string valid_field;  ///< samples with valid_field < valid_min are ignored ("": none)
   double valid_min = 0.0;
 };
 
@@ -110,12 +110,12 @@ struct AirborneSpec {
 /// A whole map.
 struct LogMap {
   std::string name;
-  std::string origin;        ///< file it came from
+  std::string origin;  ///< file it came from
   std::string description;
-  int priority = 0;          ///< auto-selection tries higher priorities first
-  std::string source = "ulog";  ///< "ulog" or "csv_folder"
+  int priority = 0;                          ///< auto-selection tries higher priorities first
+  std::string source = "ulog";               ///< "ulog" or "csv_folder"
   std::vector<std::string> requires_topics;  ///< topics that must have data for the map to fit (`requires:`)
-  std::string rate_group;    ///< group whose mean rate sets the default grid rate (an IMU group)
+  std::string rate_group;                    ///< group whose mean rate sets the default grid rate (an IMU group)
   std::vector<MapGroup> groups;
   std::vector<MapLabel> labels;
   AirborneSpec airborne;
@@ -153,13 +153,15 @@ struct Segment {
 };
 
 /// Airborne segments of a log from `spec` (see AirborneSpec); `method` receives what was used.
-std::vector<Segment> DetectAirborne(const ulog::ULogContents& log, const AirborneSpec& spec, std::string* method = nullptr);
+std::vector<Segment> DetectAirborne(const ulog::ULogContents& log, const AirborneSpec& spec,
+                                    std::string* method = nullptr);
 
 /// Options of Resample.
 struct ImportOptions {
-  std::optional<double> rate_hz;  ///< grid rate (Hz); default: the rate group's mean rate, rounded down to 1/2/2.5/4/5 x 10^k
-  std::optional<double> from_s;   ///< first grid time, s from the log start (t_log)
-  std::optional<double> to_s;     ///< last grid time, s from the log start (t_log)
+  std::optional<double>
+      rate_hz;  ///< grid rate (Hz); default: the rate group's mean rate, rounded down to 1/2/2.5/4/5 x 10^k
+  std::optional<double> from_s;  ///< first grid time, s from the log start (t_log)
+  std::optional<double> to_s;    ///< last grid time, s from the log start (t_log)
 };
 
 /// Result of an import: columns of equal length.

@@ -130,7 +130,8 @@ RowRange LogTable::SelectTime(std::optional<double> from_s, std::optional<double
     if (in) {
       if (first < 0) first = i;
       if (last >= 0 && last != i - 1)
-        throw NonUniformTimeError(Where(origin_, LineOf(i)) + ": time is not increasing (the selected range is not contiguous)");
+        throw NonUniformTimeError(Where(origin_, LineOf(i)) +
+                                  ": time is not increasing (the selected range is not contiguous)");
       last = i;
     }
   }
@@ -165,9 +166,9 @@ double LogTable::CheckUniformTime(const RowRange& range, double rel_tol) const {
     if (!std::isfinite(step) || std::abs(step - dt) > rel_tol * dt) {
       std::ostringstream os;
       os.precision(9);
-      os << Where(origin_, LineOf(i)) << ": time column 't' is not uniform: step " << step << " s from t = "
-         << t[static_cast<std::size_t>(i - 1)] << " s, median step " << dt << " s (tolerance " << rel_tol * 100
-         << "%); hint: resample the log to a uniform rate or select a gap-free range with --from/--to";
+      os << Where(origin_, LineOf(i)) << ": time column 't' is not uniform: step " << step
+         << " s from t = " << t[static_cast<std::size_t>(i - 1)] << " s, median step " << dt << " s (tolerance "
+         << rel_tol * 100 << "%); hint: resample the log to a uniform rate or select a gap-free range with --from/--to";
       throw NonUniformTimeError(os.str());
     }
   }

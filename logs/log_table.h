@@ -8,10 +8,11 @@
 /// lines starting with '#' skipped. Cells are parsed with strtod (so "nan" and "inf" are read and
 /// reported later, only if used); any other non-numeric cell is an error at once.
 
-#include <Eigen/Dense>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Dense>
 
 namespace helisim::logs {
 

@@ -28,18 +28,30 @@ T Load(const std::uint8_t* p) {
 // One value of base type t at p (little-endian, unaligned) as a double; bool as 0/1, char as int8.
 double LoadAs(BaseType t, const std::uint8_t* p) {
   switch (t) {
-    case BaseType::kInt8: return Load<std::int8_t>(p);
-    case BaseType::kUInt8: return Load<std::uint8_t>(p);
-    case BaseType::kInt16: return Load<std::int16_t>(p);
-    case BaseType::kUInt16: return Load<std::uint16_t>(p);
-    case BaseType::kInt32: return Load<std::int32_t>(p);
-    case BaseType::kUInt32: return Load<std::uint32_t>(p);
-    case BaseType::kInt64: return static_cast<double>(Load<std::int64_t>(p));
-    case BaseType::kUInt64: return static_cast<double>(Load<std::uint64_t>(p));
-    case BaseType::kFloat: return Load<float>(p);
-    case BaseType::kDouble: return Load<double>(p);
-    case BaseType::kBool: return Load<std::uint8_t>(p) != 0 ? 1.0 : 0.0;
-    case BaseType::kChar: return Load<std::int8_t>(p);
+    case BaseType::kInt8:
+      return Load<std::int8_t>(p);
+    case BaseType::kUInt8:
+      return Load<std::uint8_t>(p);
+    case BaseType::kInt16:
+      return Load<std::int16_t>(p);
+    case BaseType::kUInt16:
+      return Load<std::uint16_t>(p);
+    case BaseType::kInt32:
+      return Load<std::int32_t>(p);
+    case BaseType::kUInt32:
+      return Load<std::uint32_t>(p);
+    case BaseType::kInt64:
+      return static_cast<double>(Load<std::int64_t>(p));
+    case BaseType::kUInt64:
+      return static_cast<double>(Load<std::uint64_t>(p));
+    case BaseType::kFloat:
+      return Load<float>(p);
+    case BaseType::kDouble:
+      return Load<double>(p);
+    case BaseType::kBool:
+      return Load<std::uint8_t>(p) != 0 ? 1.0 : 0.0;
+    case BaseType::kChar:
+      return Load<std::int8_t>(p);
   }
   return std::numeric_limits<double>::quiet_NaN();
 }
@@ -106,7 +118,8 @@ class Window {
         off_ += len_;
         len_ = 0;
         while (skip > 0 && !eof_) {
-          const std::size_t k = src_.Read(buf_.data(), static_cast<std::size_t>(std::min<std::uint64_t>(skip, buf_.size())));
+          const std::size_t k =
+              src_.Read(buf_.data(), static_cast<std::size_t>(std::min<std::uint64_t>(skip, buf_.size())));
           if (k == 0) eof_ = true;
           skip -= k;
           off_ += k;
@@ -288,8 +301,8 @@ class Parser {
       Skip(0, kHeaderSize, "bad ULog magic in the file header");
       // the header has a fixed size: if a plausible definition message follows, keep reading there
       const std::size_t a = win_.Ensure(pos_, kMsgHeader);
-      const bool plausible = a == kMsgHeader && std::strchr("BFIMPQ", win_.At(pos_)[2]) != nullptr && win_.At(pos_)[2] != 0 &&
-                             Load<std::uint16_t>(win_.At(pos_)) > 0;
+      const bool plausible = a == kMsgHeader && std::strchr("BFIMPQ", win_.At(pos_)[2]) != nullptr &&
+                             win_.At(pos_)[2] != 0 && Load<std::uint16_t>(win_.At(pos_)) > 0;
       if (!plausible) Resync(pos_, "no message after the bad header");
     }
   }
@@ -342,7 +355,8 @@ class Parser {
       for (std::size_t i = 0; i + sizeof kSync <= n; ++i) {
         if (b[i] == kSync[0] && std::memcmp(b + i, kSync, sizeof kSync) == 0) {
           const std::uint64_t m = at + i;
-          Skip(s, m + sizeof kSync - s, reason + " (resumed after the sync marker at offset " + std::to_string(m) + ")");
+          Skip(s, m + sizeof kSync - s,
+               reason + " (resumed after the sync marker at offset " + std::to_string(m) + ")");
           pos_ = m + sizeof kSync;
           ++sum_.syncs;
           vis_.OnSync(m);
@@ -373,9 +387,9 @@ class Parser {
         for (int i = 0; i < 8; ++i) {
           const std::uint8_t unknown = static_cast<std::uint8_t>(h.incompat_flags[i] & (i == 0 ? 0xFE : 0xFF));
           if (unknown)
-            throw UnsupportedLogError(sum_.origin + ": unknown incompatible flag bits " + Hex(unknown) + " in incompat[" +
-                                      std::to_string(i) + "] of the flag bits message at offset " + std::to_string(pos_) +
-                                      "; this reader cannot read the log");
+            throw UnsupportedLogError(sum_.origin + ": unknown incompatible flag bits " + Hex(unknown) +
+                                      " in incompat[" + std::to_string(i) + "] of the flag bits message at offset " +
+                                      std::to_string(pos_) + "; this reader cannot read the log");
         }
         if (h.incompat_flags[0] & 1)
           for (std::uint64_t o : h.appended_offsets)
@@ -402,12 +416,16 @@ class Parser {
         EmitHeader();
         if (n < 1) return Fail(err, "empty info message");
         const std::size_t kl = p[0];
-        if (kl == 0 || 1 + kl > n) return Fail(err, "info/parameter key length " + std::to_string(kl) + " exceeds the message");
+        if (kl == 0 || 1 + kl > n)
+          return Fail(err, "info/parameter key length " + std::to_string(kl) + " exceeds the message");
         Value v;
         if (!DecodeValue(std::string(reinterpret_cast<const char*>(p + 1), kl), p + 1 + kl, n - 1 - kl, v, err))
           return Outcome::kCorrupt;
-        if (type == 'I') vis_.OnInfo(v, false, false);
-        else vis_.OnParameter(v, in_data_ ? std::max<std::uint64_t>(last_ts_ ? last_ts_ : sum_.header.start_time_us, 1) : 0);
+        if (type == 'I')
+          vis_.OnInfo(v, false, false);
+        else
+          vis_.OnParameter(v,
+                           in_data_ ? std::max<std::uint64_t>(last_ts_ ? last_ts_ : sum_.header.start_time_us, 1) : 0);
         return Outcome::kOk;
       }
       case 'M': {
@@ -488,14 +506,16 @@ class Parser {
         const Format& f = *it->second.format;
         const std::size_t ps = n - 2;
         if (ps < f.min_size || ps > f.size)
-          return Fail(err, "data message of '" + it->second.topic + "' with " + std::to_string(ps) + " payload bytes (format: " +
-                               std::to_string(f.min_size) + ".." + std::to_string(f.size) + ")");
+          return Fail(err, "data message of '" + it->second.topic + "' with " + std::to_string(ps) +
+                               " payload bytes (format: " + std::to_string(f.min_size) + ".." + std::to_string(f.size) +
+                               ")");
         DataView d;
         d.sub = &it->second;
         d.payload = p + 2;
         d.size = ps;
         d.file_offset = pos_;
-        if (f.timestamp_offset && *f.timestamp_offset + 8 <= ps) d.timestamp_us = Load<std::uint64_t>(d.payload + *f.timestamp_offset);
+        if (f.timestamp_offset && *f.timestamp_offset + 8 <= ps)
+          d.timestamp_us = Load<std::uint64_t>(d.payload + *f.timestamp_offset);
         last_ts_ = d.timestamp_us;
         ++sum_.data_messages;
         vis_.OnData(d);
@@ -639,7 +659,8 @@ class Parser {
     return Cache(name, f, err);
   }
 
-  std::shared_ptr<const Format> Cache(const std::string& name, std::shared_ptr<const Format> f, const std::string& err) {
+  std::shared_ptr<const Format> Cache(const std::string& name, std::shared_ptr<const Format> f,
+                                      const std::string& err) {
     resolved_[name] = f;
     if (!f) failed_[name] = err;
     return f;
@@ -663,7 +684,8 @@ class Parser {
 
 class CollectVisitor : public ULogVisitor {
  public:
-  CollectVisitor(ULogContents& c, const std::function<bool(const std::string&, std::uint8_t)>& keep) : c_(c), keep_(keep) {}
+  CollectVisitor(ULogContents& c, const std::function<bool(const std::string&, std::uint8_t)>& keep)
+      : c_(c), keep_(keep) {}
   void OnInfo(const Value& v, bool multi, bool continued) override {
     if (multi && continued) {
       for (auto it = c_.info.rbegin(); it != c_.info.rend(); ++it)
@@ -732,23 +754,27 @@ class CollectVisitor : public ULogVisitor {
 std::size_t BaseTypeSize(BaseType t) {
   switch (t) {
     case BaseType::kInt16:
-    case BaseType::kUInt16: return 2;
+    case BaseType::kUInt16:
+      return 2;
     case BaseType::kInt32:
     case BaseType::kUInt32:
-    case BaseType::kFloat: return 4;
+    case BaseType::kFloat:
+      return 4;
     case BaseType::kInt64:
     case BaseType::kUInt64:
-    case BaseType::kDouble: return 8;
-    default: return 1;
+    case BaseType::kDouble:
+      return 8;
+    default:
+      return 1;
   }
 }
 
 std::optional<BaseType> ParseBaseType(const std::string& n) {
   static const std::pair<const char*, BaseType> kTypes[] = {
-      {"int8_t", BaseType::kInt8},   {"uint8_t", BaseType::kUInt8},   {"int16_t", BaseType::kInt16},
-      {"uint16_t", BaseType::kUInt16}, {"int32_t", BaseType::kInt32}, {"uint32_t", BaseType::kUInt32},
-      {"int64_t", BaseType::kInt64}, {"uint64_t", BaseType::kUInt64}, {"float", BaseType::kFloat},
-      {"double", BaseType::kDouble}, {"bool", BaseType::kBool},       {"char", BaseType::kChar}};
+      {"int8_t", BaseType::kInt8},     {"uint8_t", BaseType::kUInt8},   {"int16_t", BaseType::kInt16},
+      {"uint16_t", BaseType::kUInt16}, {"int32_t", BaseType::kInt32},   {"uint32_t", BaseType::kUInt32},
+      {"int64_t", BaseType::kInt64},   {"uint64_t", BaseType::kUInt64}, {"float", BaseType::kFloat},
+      {"double", BaseType::kDouble},   {"bool", BaseType::kBool},       {"char", BaseType::kChar}};
   for (const auto& [s, t] : kTypes)
     if (n == s) return t;
   return std::nullopt;
@@ -794,7 +820,8 @@ ReadSummary ReadULogBytes(const std::uint8_t* data, std::size_t size, const std:
   return Parser(s, origin, visitor).Run();
 }
 
-ULogContents CollectULogTopics(const std::string& path, const std::function<bool(const std::string&, std::uint8_t)>& keep) {
+ULogContents CollectULogTopics(const std::string& path,
+                               const std::function<bool(const std::string&, std::uint8_t)>& keep) {
   ULogContents c;
   CollectVisitor v(c, keep);
   c.summary = ReadULogFile(path, v);

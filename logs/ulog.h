@@ -44,7 +44,20 @@ struct UnsupportedLogError : LogFormatError {
 };
 
 /// Scalar ULog base types.
-enum class BaseType : std::uint8_t { kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kInt64, kUInt64, kFloat, kDouble, kBool, kChar };
+enum class BaseType : std::uint8_t {
+  kInt8,
+  kUInt8,
+  kInt16,
+  kUInt16,
+  kInt32,
+  kUInt32,
+  kInt64,
+  kUInt64,
+  kFloat,
+  kDouble,
+  kBool,
+  kChar
+};
 
 /// Size in bytes of a base type.
 std::size_t BaseTypeSize(BaseType t);
@@ -56,17 +69,17 @@ std::optional<BaseType> ParseBaseType(const std::string& name);
 /// nested type `pos_t[2] q` -> `q[0].x`, ... Fields named `_padding*` are not listed (their bytes still
 /// count for the offsets). `char[N]` arrays are listed element-wise like other arrays.
 struct Field {
-  std::string name;         ///< flattened name
+  std::string name;  ///< flattened name
   BaseType type = BaseType::kUInt8;
-  std::size_t offset = 0;   ///< byte offset in the data payload after the u16 msg_id
+  std::size_t offset = 0;  ///< byte offset in the data payload after the u16 msg_id
 };
 
 /// A resolved (flattened) message format.
 struct Format {
   std::string name;
   std::vector<Field> fields;
-  std::size_t size = 0;       ///< full size of the message in bytes (with padding)
-  std::size_t min_size = 0;   ///< size without trailing top-level padding (PX4 does not log it)
+  std::size_t size = 0;                         ///< full size of the message in bytes (with padding)
+  std::size_t min_size = 0;                     ///< size without trailing top-level padding (PX4 does not log it)
   std::optional<std::size_t> timestamp_offset;  ///< offset of the top-level `uint64_t timestamp`
   /// Index of a flattened field by name, or -1.
   int FieldIndex(const std::string& field_name) const;
@@ -74,29 +87,29 @@ struct Format {
 
 /// The file header and the 'B' flag bits message.
 struct Header {
-  bool magic_ok = false;          ///< the 16-byte header had the ULog magic
-  std::uint8_t version = 0;       ///< file format version
-  std::uint64_t start_time_us = 0;///< log start time (us, autopilot clock; the clock of `timestamp`)
-  bool has_flags = false;         ///< a 'B' message was found
-  std::array<std::uint8_t, 8> compat_flags{};    ///< compat[0] bit 0: default parameters ('Q') present
-  std::array<std::uint8_t, 8> incompat_flags{};  ///< incompat[0] bit 0: appended data (see offsets)
-  std::array<std::uint64_t, 3> appended_offsets{};///< absolute file offsets of appended data (0: none)
+  bool magic_ok = false;                            ///< the 16-byte header had the ULog magic
+  std::uint8_t version = 0;                         ///< file format version
+  std::uint64_t start_time_us = 0;                  ///< log start time (us, autopilot clock; the clock of `timestamp`)
+  bool has_flags = false;                           ///< a 'B' message was found
+  std::array<std::uint8_t, 8> compat_flags{};       ///< compat[0] bit 0: default parameters ('Q') present
+  std::array<std::uint8_t, 8> incompat_flags{};     ///< incompat[0] bit 0: appended data (see offsets)
+  std::array<std::uint64_t, 3> appended_offsets{};  ///< absolute file offsets of appended data (0: none)
 };
 
 /// A subscription ('A'): a topic instance and the id of its data messages.
 struct Subscription {
   std::uint16_t msg_id = 0;
-  std::uint8_t multi_id = 0;   ///< instance of a multi-instance topic
+  std::uint8_t multi_id = 0;  ///< instance of a multi-instance topic
   std::string topic;
   std::shared_ptr<const Format> format;
 };
 
 /// A value of an info, multi-info or parameter message, decoded.
 struct Value {
-  std::string type;            ///< ULog type string, e.g. "char[40]", "int32_t", "float"
+  std::string type;  ///< ULog type string, e.g. "char[40]", "int32_t", "float"
   std::string key;
-  std::string text;            ///< for char arrays: the string; else the number printed
-  double number = 0.0;         ///< for numeric scalars
+  std::string text;     ///< for char arrays: the string; else the number printed
+  double number = 0.0;  ///< for numeric scalars
   bool is_string = false;
 };
 
@@ -114,7 +127,7 @@ struct DataView {
 
 /// Logged text ('L', or tagged 'C').
 struct LoggedText {
-  std::uint8_t level = 0;        ///< syslog level as ASCII digit '0'..'7'
+  std::uint8_t level = 0;  ///< syslog level as ASCII digit '0'..'7'
   std::uint64_t timestamp_us = 0;
   std::string text;
   std::optional<std::uint16_t> tag;  ///< for tagged messages ('C')
@@ -155,16 +168,16 @@ class ULogVisitor {
 
 /// What a read found, apart from what the visitor kept.
 struct ReadSummary {
-  std::string origin;                 ///< file name (for messages)
+  std::string origin;  ///< file name (for messages)
   Header header;
-  std::uint64_t bytes = 0;            ///< bytes read
-  std::uint64_t messages = 0;         ///< valid messages
-  std::uint64_t data_messages = 0;    ///< valid 'D' messages delivered
-  std::uint64_t text_messages = 0;    ///< 'L' and 'C'
-  std::uint64_t dropouts = 0;         ///< 'O' messages
-  std::uint64_t dropout_ms = 0;       ///< their total duration (ms)
+  std::uint64_t bytes = 0;          ///< bytes read
+  std::uint64_t messages = 0;       ///< valid messages
+  std::uint64_t data_messages = 0;  ///< valid 'D' messages delivered
+  std::uint64_t text_messages = 0;  ///< 'L' and 'C'
+  std::uint64_t dropouts = 0;       ///< 'O' messages
+  std::uint64_t dropout_ms = 0;     ///< their total duration (ms)
   std::uint64_t syncs = 0;
-  std::vector<SkippedRegion> skipped; ///< what was skipped, in file order (merged where adjacent)
+  std::vector<SkippedRegion> skipped;  ///< what was skipped, in file order (merged where adjacent)
 };
 
 /// Reads a ULog from a stream. `origin` names it in messages. Throws UnsupportedLogError for unknown
@@ -191,8 +204,8 @@ struct TopicSeries {
 /// Everything but the data of a log, plus the kept topics.
 struct ULogContents {
   ReadSummary summary;
-  std::vector<Value> info;                      ///< 'I' and 'M' (continued multi-info appended)
-  std::vector<std::pair<Value, std::uint64_t>> parameters;  ///< 'P' in file order, with time (0 = initial)
+  std::vector<Value> info;                                         ///< 'I' and 'M' (continued multi-info appended)
+  std::vector<std::pair<Value, std::uint64_t>> parameters;         ///< 'P' in file order, with time (0 = initial)
   std::vector<std::pair<Value, std::uint8_t>> default_parameters;  ///< 'Q'
   std::vector<LoggedText> texts;
   std::vector<std::pair<std::uint16_t, std::uint64_t>> dropouts;  ///< (ms, last timestamp us)

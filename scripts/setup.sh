@@ -13,7 +13,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libsundials-dev libbullet-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
   libopenmpi-dev openmpi-bin libhdf5-dev
 )
 missing=()

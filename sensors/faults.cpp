@@ -12,7 +12,7 @@ namespace {
 constexpr double kTimeTol = 1e-9;   // s, onset/end tolerance on tick times
 constexpr double kMaxDelay = 60.0;  // s, bound of the delay buffer
 
-constexpr std::array<const char*, 7> kTypeNames = {"stuck", "drift", "multiplicative", "noise",
+constexpr std::array<const char*, 7> kTypeNames = {"stuck",  "drift",        "multiplicative", "noise",
                                                    "spikes", "intermittent", "delay"};
 
 std::string Num(double v) {
@@ -69,7 +69,8 @@ std::string ValidateFaultSpec(const FaultSpec& f, double run_duration) {
     return "unknown channel '" + f.target + "' (known: " + KnownTargetsText() + ")";
   }
   if (!Finite(f.start) || f.start < 0.0) return Violated("start", f.start, "0 <= start < inf");
-  if (std::isnan(f.duration) || !(f.duration > 0.0)) return Violated("duration", f.duration, "duration > 0 (inf: permanent)");
+  if (std::isnan(f.duration) || !(f.duration > 0.0))
+    return Violated("duration", f.duration, "duration > 0 (inf: permanent)");
   if (f.start >= run_duration) {
     return "start = " + Num(f.start) + " is not before the end of the run (" + Num(run_duration) + " s)";
   }
@@ -125,8 +126,7 @@ std::string ValidateFaultSpecs(const std::vector<FaultSpec>& faults, double run_
   for (size_t i = 0; i < faults.size(); ++i) {
     const std::string e = ValidateFaultSpec(faults[i], run_duration);
     if (!e.empty()) {
-      return "faults[" + std::to_string(i) + "] (" + faults[i].target + " " + FaultTypeName(faults[i].type) +
-             "): " + e;
+      return "faults[" + std::to_string(i) + "] (" + faults[i].target + " " + FaultTypeName(faults[i].type) + "): " + e;
     }
   }
   return {};
@@ -167,15 +167,27 @@ std::string FaultInjector::Detail(size_t i) const {
   std::string d = "faults[" + std::to_string(i) + "] " + FaultTypeName(f.type) + " target=" + f.target +
                   " start=" + Num(f.start) + " duration=" + Num(f.duration);
   switch (f.type) {
-    case FaultType::kStuck: d += f.has_value ? " value=" + Num(f.value) : " value=last"; break;
-    case FaultType::kDrift: d += " offset=" + Num(f.offset) + " rate=" + Num(f.rate); break;
-    case FaultType::kMultiplicative: d += " factor=" + Num(f.factor); break;
-    case FaultType::kNoise: d += " sigma=" + Num(f.sigma); break;
-    case FaultType::kSpikes: d += " rate=" + Num(f.rate) + " size=" + Num(f.size); break;
+    case FaultType::kStuck:
+      d += f.has_value ? " value=" + Num(f.value) : " value=last";
+      break;
+    case FaultType::kDrift:
+      d += " offset=" + Num(f.offset) + " rate=" + Num(f.rate);
+      break;
+    case FaultType::kMultiplicative:
+      d += " factor=" + Num(f.factor);
+      break;
+    case FaultType::kNoise:
+      d += " sigma=" + Num(f.sigma);
+      break;
+    case FaultType::kSpikes:
+      d += " rate=" + Num(f.rate) + " size=" + Num(f.size);
+      break;
     case FaultType::kIntermittent:
       d += " rate=" + Num(f.rate) + " dropout_duration=" + Num(f.dropout_duration);
       break;
-    case FaultType::kDelay: d += " delay=" + Num(f.delay); break;
+    case FaultType::kDelay:
+      d += " delay=" + Num(f.delay);
+      break;
   }
   if (f.fraction) {
     d += " fraction of reference_max=";

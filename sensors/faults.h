@@ -60,23 +60,23 @@ bool ParseFaultType(const std::string& name, FaultType* out);
 
 /// One scripted fault (one entry of a scenario's `faults:` list).
 struct FaultSpec {
-  std::string target;                  ///< channel ("gyro_z") or group ("gyro", "gps", "gps_pos")
+  std::string target;  ///< channel ("gyro_z") or group ("gyro", "gps", "gps_pos")
   FaultType type = FaultType::kStuck;
-  double start = 0.0;                  ///< s, onset time
+  double start = 0.0;                                         ///< s, onset time
   double duration = std::numeric_limits<double>::infinity();  ///< s (inf: permanent)
-  bool has_value = false;              ///< stuck: output `value` instead of the last value
-  double value = 0.0;                  ///< stuck: constant output (channel unit, or fraction)
-  double offset = 0.0;                 ///< drift: added constant (channel unit, or fraction)
-  double rate = 0.0;                   ///< drift: ramp (unit/s, or fraction/s); spikes: spikes
-                                       ///< per s; intermittent: dropouts per s
-  double factor = 1.0;                 ///< multiplicative: y = factor x
-  double sigma = 0.0;                  ///< noise: extra white noise std (unit, or fraction)
-  double size = 0.0;                   ///< spikes: outlier magnitude (unit, or fraction)
-  double dropout_duration = 0.0;       ///< intermittent: s per dropout (0: one tick)
-  double delay = 0.0;                  ///< delay: s, rounded to ticks
-  bool fraction = false;               ///< magnitudes are fractions of reference_max
-  std::vector<double> reference_max;   ///< with fraction: one value for all target channels, or
-                                       ///< one per channel in ResolveTarget(target) order (> 0)
+  bool has_value = false;                                     ///< stuck: output `value` instead of the last value
+  double value = 0.0;                                         ///< stuck: constant output (channel unit, or fraction)
+  double offset = 0.0;                                        ///< drift: added constant (channel unit, or fraction)
+  double rate = 0.0;                                          ///< drift: ramp (unit/s, or fraction/s); spikes: spikes
+                                                              ///< per s; intermittent: dropouts per s
+  double factor = 1.0;                                        ///< multiplicative: y = factor x
+  double sigma = 0.0;                                         ///< noise: extra white noise std (unit, or fraction)
+  double size = 0.0;                                          ///< spikes: outlier magnitude (unit, or fraction)
+  double dropout_duration = 0.0;                              ///< intermittent: s per dropout (0: one tick)
+  double delay = 0.0;                                         ///< delay: s, rounded to ticks
+  bool fraction = false;                                      ///< magnitudes are fractions of reference_max
+  std::vector<double> reference_max;                          ///< with fraction: one value for all target channels, or
+                                                              ///< one per channel in ResolveTarget(target) order (> 0)
 };
 
 /// FieldSpec table of the numeric fields of FaultSpec (start, duration, value, offset, rate, factor,
@@ -95,10 +95,10 @@ std::string ValidateFaultSpecs(const std::vector<FaultSpec>& faults,
 
 /// One line of events.csv (columns t, kind, channel, detail).
 struct FaultEvent {
-  double t = 0.0;        ///< s, the tick time of the onset or end
-  std::string kind;      ///< "fault_onset" or "fault_end"
-  std::string channel;   ///< the channel name (one event per channel of a group fault)
-  std::string detail;    ///< "faults[i] drift target=gyro offset=0.5 rate=0 ..."
+  double t = 0.0;       ///< s, the tick time of the onset or end
+  std::string kind;     ///< "fault_onset" or "fault_end"
+  std::string channel;  ///< the channel name (one event per channel of a group fault)
+  std::string detail;   ///< "faults[i] drift target=gyro offset=0.5 rate=0 ..."
 };
 
 class FaultInjector {
@@ -117,7 +117,7 @@ class FaultInjector {
  private:
   struct ChannelState {
     Channel channel = kGyroX;
-    double scale = 1.0;           // physical = scale * magnitude (reference_max with fraction)
+    double scale = 1.0;  // physical = scale * magnitude (reference_max with fraction)
     Rng rng{0};
     bool has_prev = false;
     double prev_in = 0.0;         // input at the previous tick
@@ -130,16 +130,16 @@ class FaultInjector {
   struct Active {
     FaultSpec spec;
     std::vector<ChannelState> ch;
-    bool whole_group = false;    // covers every channel of its group (one group)
+    bool whole_group = false;  // covers every channel of its group (one group)
     Group group = kGroupGyro;
-    bool active = false;         // at the previous tick
+    bool active = false;  // at the previous tick
     bool ended = false;
     int delay_ticks = 0;
     std::vector<uint8_t> fresh_history;  // delay: ring of the group's fresh flags
-    int head = -1;               // ring head (newest), shared by all channel rings
+    int head = -1;                       // ring head (newest), shared by all channel rings
     int filled = 0;
     Rng dropout_rng{0};
-    long dropout_left = 0;       // ticks left in the current dropout
+    long dropout_left = 0;  // ticks left in the current dropout
   };
 
   std::string Detail(size_t i) const;

@@ -4,16 +4,16 @@ namespace helisim::sensors {
 namespace {
 
 constexpr std::array<const char*, kNumChannels> kChannelNames = {
-    "gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z", "mag_x", "mag_y", "mag_z",
-    "gps_x", "gps_y", "gps_z", "gps_vx", "gps_vy", "gps_vz", "sonar", "rpm", "baro_alt"};
+    "gyro_x", "gyro_y", "gyro_z", "acc_x",  "acc_y",  "acc_z",  "mag_x", "mag_y", "mag_z",
+    "gps_x",  "gps_y",  "gps_z",  "gps_vx", "gps_vy", "gps_vz", "sonar", "rpm",   "baro_alt"};
 
-constexpr std::array<const char*, kNumChannels> kChannelUnits = {
-    "rad/s", "rad/s", "rad/s", "m/s^2", "m/s^2", "m/s^2", "uT", "uT", "uT",
-    "m", "m", "m", "m/s", "m/s", "m/s", "m", "rad/s", "m"};
+constexpr std::array<const char*, kNumChannels> kChannelUnits = {"rad/s", "rad/s", "rad/s", "m/s^2", "m/s^2", "m/s^2",
+                                                                 "uT",    "uT",    "uT",    "m",     "m",     "m",
+                                                                 "m/s",   "m/s",   "m/s",   "m",     "rad/s", "m"};
 
 constexpr std::array<Group, kNumChannels> kChannelGroup = {
-    kGroupGyro, kGroupGyro, kGroupGyro, kGroupAcc, kGroupAcc, kGroupAcc, kGroupMag, kGroupMag, kGroupMag,
-    kGroupGps, kGroupGps, kGroupGps, kGroupGps, kGroupGps, kGroupGps, kGroupSonar, kGroupRpm, kGroupBaro};
+    kGroupGyro, kGroupGyro, kGroupGyro, kGroupAcc, kGroupAcc, kGroupAcc, kGroupMag,   kGroupMag, kGroupMag,
+    kGroupGps,  kGroupGps,  kGroupGps,  kGroupGps, kGroupGps, kGroupGps, kGroupSonar, kGroupRpm, kGroupBaro};
 
 constexpr std::array<const char*, kNumGroups> kGroupNames = {"gyro", "acc", "mag", "gps", "sonar", "rpm", "baro"};
 

@@ -10,7 +10,8 @@ namespace helisim::sensors {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr const char* kSrcPerChannel = "per channel: see DefaultChannelNoiseSource() and scenarios/sensors/default.yaml";
+constexpr const char* kSrcPerChannel =
+    "per channel: see DefaultChannelNoiseSource() and scenarios/sensors/default.yaml";
 
 void PushU64(uint64_t w, std::vector<double>* out) {
   out->push_back(static_cast<double>(w >> 32));
@@ -41,8 +42,7 @@ const std::vector<FieldSpec<ChannelNoise>>& ChannelNoiseSpecs() {
       {"turn_on_bias_sigma", &P::turn_on_bias_sigma, "unit", 0.0, 1e6, kSrcPerChannel,
        "std of the bias drawn once at switch-on"},
       {"constant_bias", &P::constant_bias, "unit", -1e6, 1e6, kSrcPerChannel, "fixed offset"},
-      {"scale_factor", &P::scale_factor, "-", -0.5, 0.5, kSrcPerChannel,
-       "scale factor error s: output (1 + s) x"},
+      {"scale_factor", &P::scale_factor, "-", -0.5, 0.5, kSrcPerChannel, "scale factor error s: output (1 + s) x"},
       {"resolution", &P::resolution, "unit", 0.0, 1e6, kSrcPerChannel, "quantization step (0: none)"},
       {"range_min", &P::range_min, "unit", -kInf, kInf, kSrcPerChannel, "lowest output (saturation)"},
       {"range_max", &P::range_max, "unit", -kInf, kInf, kSrcPerChannel, "highest output (saturation)"},
@@ -54,16 +54,15 @@ std::string ValidateChannelNoise(const ChannelNoise& p, const std::string& prefi
   std::string e = ValidateFields(p, ChannelNoiseSpecs());
   if (!e.empty()) return prefix + e;
   if (!(p.range_min < p.range_max)) {
-    return prefix + "range_min = " + std::to_string(p.range_min) + ", " + prefix + "range_max = " +
-           std::to_string(p.range_max) + ". Violated constraint: range_min < range_max";
+    return prefix + "range_min = " + std::to_string(p.range_min) + ", " + prefix +
+           "range_max = " + std::to_string(p.range_max) + ". Violated constraint: range_min < range_max";
   }
   return {};
 }
 
 double GaussMarkovAllanDeviation(double sigma_b, double tau, double T) {
   const double x = T / tau;
-  const double avar = 2.0 * sigma_b * sigma_b / (x * x) *
-                      (x - 1.5 + 2.0 * std::exp(-x) - 0.5 * std::exp(-2.0 * x));
+  const double avar = 2.0 * sigma_b * sigma_b / (x * x) * (x - 1.5 + 2.0 * std::exp(-x) - 0.5 * std::exp(-2.0 * x));
   return std::sqrt(std::max(0.0, avar));
 }
 

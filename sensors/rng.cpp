@@ -151,9 +151,8 @@ double PortableLog(double x) {
   const double z = s * s;
   double poly = 1.0 / 25.0;
   // Horner over 1/23, 1/21, ..., 1/3 with explicit fused multiply-adds
-  static constexpr double kInvOdd[] = {1.0 / 23.0, 1.0 / 21.0, 1.0 / 19.0, 1.0 / 17.0,
-                                       1.0 / 15.0, 1.0 / 13.0, 1.0 / 11.0, 1.0 / 9.0,
-                                       1.0 / 7.0,  1.0 / 5.0,  1.0 / 3.0};
+  static constexpr double kInvOdd[] = {1.0 / 23.0, 1.0 / 21.0, 1.0 / 19.0, 1.0 / 17.0, 1.0 / 15.0, 1.0 / 13.0,
+                                       1.0 / 11.0, 1.0 / 9.0,  1.0 / 7.0,  1.0 / 5.0,  1.0 / 3.0};
   for (const double c : kInvOdd) poly = std::fma(poly, z, c);
   const double s3 = s * z;
   // ln m = 2 s + 2 s^3 (1/3 + s^2/5 + ...); the factors 2 are exact

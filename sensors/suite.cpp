@@ -1,12 +1,11 @@
 #include "sensors/suite.h"
 
-#include "dynamics/rotation.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "dynamics/rotation.h"
 #include "sensors/errors.h"
 
 namespace helisim::sensors {
@@ -25,11 +24,11 @@ constexpr const char* kSrcMount = "assumed mount (X-Cell 60 class avionics tray)
 
 ChannelNoise GyroDefault() {
   ChannelNoise n;
-  n.noise_density = 3.39e-4;               // rad/s/sqrt(Hz)
+  n.noise_density = 3.39e-4;                                // rad/s/sqrt(Hz)
   n.bias_sigma = 14.5 / 3600.0 * kDeg / kGmAllanPeakRatio;  // 14.5 deg/h floor -> 1.139e-4 rad/s
-  n.bias_tau = 1000.0;                     // s
-  n.turn_on_bias_sigma = 0.5 * kDeg;       // rad/s
-  n.resolution = 0.04 * kDeg;              // rad/s per LSB
+  n.bias_tau = 1000.0;                                      // s
+  n.turn_on_bias_sigma = 0.5 * kDeg;                        // rad/s
+  n.resolution = 0.04 * kDeg;                               // rad/s per LSB
   n.range_min = -1000.0 * kDeg;
   n.range_max = 1000.0 * kDeg;
   return n;
@@ -49,9 +48,9 @@ ChannelNoise AccDefault() {
 
 ChannelNoise MagDefault() {
   ChannelNoise n;
-  n.noise_sigma = 0.2;     // uT (2 mG noise floor)
-  n.resolution = 0.0917;   // uT (1/1090 G per LSB)
-  n.range_min = -130.0;    // uT (+-1.3 G)
+  n.noise_sigma = 0.2;    // uT (2 mG noise floor)
+  n.resolution = 0.0917;  // uT (1/1090 G per LSB)
+  n.range_min = -130.0;   // uT (+-1.3 G)
   n.range_max = 130.0;
   return n;
 }
@@ -119,16 +118,23 @@ std::string Prefixed(const std::string& prefix, const T& value, const std::vecto
 
 ChannelNoise DefaultChannelNoise(Channel c) {
   switch (GroupOf(c)) {
-    case kGroupGyro: return GyroDefault();
-    case kGroupAcc: return AccDefault();
-    case kGroupMag: return MagDefault();
+    case kGroupGyro:
+      return GyroDefault();
+    case kGroupAcc:
+      return AccDefault();
+    case kGroupMag:
+      return MagDefault();
     case kGroupGps:
       if (c <= kGpsZ) return GpsPosDefault(c == kGpsZ);
       return GpsVelDefault(c == kGpsVz);
-    case kGroupSonar: return SonarDefault();
-    case kGroupRpm: return RpmDefault();
-    case kGroupBaro: return BaroDefault();
-    default: return ChannelNoise{};
+    case kGroupSonar:
+      return SonarDefault();
+    case kGroupRpm:
+      return RpmDefault();
+    case kGroupBaro:
+      return BaroDefault();
+    default:
+      return ChannelNoise{};
   }
 }
 
@@ -155,11 +161,13 @@ const char* DefaultChannelNoiseSource(Channel c) {
              "0.03 m/s vertical white (assumed split)";
     case kGroupSonar:
       return "MaxBotix MB1240 class: 1 cm resolution, 0.20-7.65 m; noise 1 cm: assumed";
-    case kGroupRpm: return "assumed (Hall-effect per-revolution timing, 0.5 rad/s rms)";
+    case kGroupRpm:
+      return "assumed (Hall-effect per-revolution timing, 0.5 rad/s rms)";
     case kGroupBaro:
       return "MS5611 class: rms resolution 0.012 mbar at OSR 4096 = 0.10 m; GM drift 0.5 m, 300 s: assumed "
              "(thermal/weather)";
-    default: return kSrcAssumed;
+    default:
+      return kSrcAssumed;
   }
 }
 
@@ -206,7 +214,8 @@ const std::vector<FieldSpec<ImuParams>>& ImuParamSpecs() {
 
 const std::vector<FieldSpec<MagParams>>& MagParamSpecs() {
   using P = MagParams;
-  constexpr const char* kSite = "approximate WMM value for Seville, Spain (the seed paper's site); set the flight site's";
+  constexpr const char* kSite =
+      "approximate WMM value for Seville, Spain (the seed paper's site); set the flight site's";
   static const std::vector<FieldSpec<P>> specs = {
       {"rate_hz", &P::rate_hz, "Hz", 0.01, 10000.0, "HMC5883L class (up to 75 Hz continuous)", "output rate"},
       {"roll", &P::roll, "rad", -kPi, kPi, kSrcMount, "mount rotation R_BS, roll"},
@@ -281,13 +290,20 @@ const std::vector<FieldSpec<BaroParams>>& BaroParamSpecs() {
 double GroupRate(const SensorParams& p, Group g) {
   switch (g) {
     case kGroupGyro:
-    case kGroupAcc: return p.imu.rate_hz;
-    case kGroupMag: return p.mag.rate_hz;
-    case kGroupGps: return p.gps.rate_hz;
-    case kGroupSonar: return p.sonar.rate_hz;
-    case kGroupRpm: return p.rpm.rate_hz;
-    case kGroupBaro: return p.baro.rate_hz;
-    default: return 0.0;
+    case kGroupAcc:
+      return p.imu.rate_hz;
+    case kGroupMag:
+      return p.mag.rate_hz;
+    case kGroupGps:
+      return p.gps.rate_hz;
+    case kGroupSonar:
+      return p.sonar.rate_hz;
+    case kGroupRpm:
+      return p.rpm.rate_hz;
+    case kGroupBaro:
+      return p.baro.rate_hz;
+    default:
+      return 0.0;
   }
 }
 
@@ -295,13 +311,20 @@ namespace {
 const char* RateKey(Group g) {
   switch (g) {
     case kGroupGyro:
-    case kGroupAcc: return "imu.rate_hz";
-    case kGroupMag: return "mag.rate_hz";
-    case kGroupGps: return "gps.rate_hz";
-    case kGroupSonar: return "sonar.rate_hz";
-    case kGroupRpm: return "rpm.rate_hz";
-    case kGroupBaro: return "baro.rate_hz";
-    default: return "?";
+    case kGroupAcc:
+      return "imu.rate_hz";
+    case kGroupMag:
+      return "mag.rate_hz";
+    case kGroupGps:
+      return "gps.rate_hz";
+    case kGroupSonar:
+      return "sonar.rate_hz";
+    case kGroupRpm:
+      return "rpm.rate_hz";
+    case kGroupBaro:
+      return "baro.rate_hz";
+    default:
+      return "?";
   }
 }
 
@@ -340,8 +363,10 @@ std::string ValidateSensorParams(const SensorParams& p, double control_dt) {
   }
   const double lat_ticks = p.gps.latency / control_dt;
   if (std::abs(lat_ticks - std::round(lat_ticks)) > 1e-6 * std::max(1.0, lat_ticks)) {
-    return "gps.latency = " + FormatNumber(p.gps.latency) + ". Violated constraint: gps.latency must be a "
-           "whole number of control ticks (" + FormatNumber(control_dt) + " s)";
+    return "gps.latency = " + FormatNumber(p.gps.latency) +
+           ". Violated constraint: gps.latency must be a "
+           "whole number of control ticks (" +
+           FormatNumber(control_dt) + " s)";
   }
   const auto& m = p.mag;
   Eigen::Matrix3d s;

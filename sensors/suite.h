@@ -25,11 +25,12 @@
 ///     channels), then any channel target (gyro_x, ..., baro_alt) overriding its group's values
 ///     field by field. Targets resolve with ResolveTarget() (measurement.h).
 
-#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "dynamics/param_spec.h"
 #include "sensors/measurement.h"
@@ -55,12 +56,12 @@ struct ImuParams {
 
 /// Three-axis magnetometer (HMC5883L class) and the Earth field at the site.
 struct MagParams {
-  double rate_hz = 50.0;                  ///< Hz
-  double roll = 0.0, pitch = 0.0, yaw = 0.0;  ///< rad, mount rotation R_BS (as ImuParams)
-  double field_intensity = 43.5;          ///< uT, total intensity F
-  double inclination = 0.9076;            ///< rad, dip I (+ = field points down), 52.0 deg
-  double declination = -0.0122;           ///< rad, D (+ = east of true north), -0.7 deg
-  double hard_x = 0.0, hard_y = 0.0, hard_z = 0.0;  ///< uT, hard-iron offset h_hard (sensor frame)
+  double rate_hz = 50.0;                               ///< Hz
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;           ///< rad, mount rotation R_BS (as ImuParams)
+  double field_intensity = 43.5;                       ///< uT, total intensity F
+  double inclination = 0.9076;                         ///< rad, dip I (+ = field points down), 52.0 deg
+  double declination = -0.0122;                        ///< rad, D (+ = east of true north), -0.7 deg
+  double hard_x = 0.0, hard_y = 0.0, hard_z = 0.0;     ///< uT, hard-iron offset h_hard (sensor frame)
   double soft_xx = 1.0, soft_xy = 0.0, soft_xz = 0.0;  ///< -, soft-iron matrix S_soft (row x)
   double soft_yx = 0.0, soft_yy = 1.0, soft_yz = 0.0;  ///< -, (row y)
   double soft_zx = 0.0, soft_zy = 0.0, soft_zz = 1.0;  ///< -, (row z)

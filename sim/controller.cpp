@@ -1,10 +1,11 @@
 #include "sim/controller.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
-#include <algorithm>
-#include <cmath>
 
 #include "sim/errors.h"
 
@@ -17,7 +18,8 @@ const std::vector<FieldSpec<ControllerParams>>& ControllerParamSpecs() {
       {"max_vel_error", &P::max_vel_error, "m/s", 1e-3, 1e3, "design choice", "LQR: acceptable velocity error"},
       {"max_att_error", &P::max_att_error, "rad", 1e-4, 1.0, "design choice", "LQR: acceptable attitude error"},
       {"max_rate_error", &P::max_rate_error, "rad/s", 1e-4, 10.0, "design choice", "LQR: acceptable rate error"},
-      {"max_int_pos_error", &P::max_int_pos_error, "m s", 1e-3, 1e4, "design choice", "LQR: integral of position error"},
+      {"max_int_pos_error", &P::max_int_pos_error, "m s", 1e-3, 1e4, "design choice",
+       "LQR: integral of position error"},
       {"max_int_yaw_error", &P::max_int_yaw_error, "rad s", 1e-3, 1e3, "design choice", "LQR: integral of yaw error"},
       {"max_col_action", &P::max_col_action, "rad", 1e-4, 1.0, "design choice", "LQR: acceptable collective action"},
       {"max_cyclic_action", &P::max_cyclic_action, "rad", 1e-4, 1.0, "design choice", "LQR: acceptable cyclic action"},
@@ -49,8 +51,8 @@ Eigen::MatrixXd SolveDare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, co
   Eigen::MatrixXd Hk = Q;
   for (int it = 0; it < 200; ++it) {
     const Eigen::PartialPivLU<Eigen::MatrixXd> W(I + Gk * Hk);
-    const Eigen::MatrixXd WA = W.solve(Ak);          // W^-1 A
-    const Eigen::MatrixXd WG = W.solve(Gk);          // W^-1 G
+    const Eigen::MatrixXd WA = W.solve(Ak);  // W^-1 A
+    const Eigen::MatrixXd WG = W.solve(Gk);  // W^-1 G
     const Eigen::MatrixXd Hn = Hk + Ak.transpose() * Hk * WA;
     const Eigen::MatrixXd Gn = Gk + Ak * WG * Ak.transpose();
     const Eigen::MatrixXd An = Ak * WA;
@@ -80,7 +82,8 @@ HoverController::HoverController(const ControllerParams& params, const dynamics:
     : params_(params), params_vehicle_(vehicle), dt_(dt), u_trim_(trim.u) {
   // flapping estimates start at their trim (error 0)
   if (!(dt > 0)) throw SetupError("controller design: dt must be > 0");
-  if (linear.A.rows() != 16 || linear.B.cols() != 4) throw SetupError("controller design: expected a 16-state, 4-input linearization");
+  if (linear.A.rows() != 16 || linear.B.cols() != 4)
+    throw SetupError("controller design: expected a 16-state, 4-input linearization");
   // trim attitude with its heading removed
   const Eigen::Quaterniond q_trim = dynamics::AttitudeOf(trim.x).normalized();
   const Eigen::Vector3d fwd = q_trim * Eigen::Vector3d::UnitX();
@@ -150,7 +153,8 @@ HoverController::HoverController(const ControllerParams& params, const dynamics:
   const Eigen::VectorXcd ev = Acl.eigenvalues();
   for (int i = 0; i < ev.size(); ++i) {
     const std::complex<double> sc = std::log(ev[i]) / dt;
-    if (std::abs(sc.imag()) > 1e-9 && std::abs(sc) > 1e-9) min_damping_ = std::min(min_damping_, -sc.real() / std::abs(sc));
+    if (std::abs(sc.imag()) > 1e-9 && std::abs(sc) > 1e-9)
+      min_damping_ = std::min(min_damping_, -sc.real() / std::abs(sc));
   }
   if (!(spectral_radius_ < 1.0)) {
     throw SetupError("controller design: closed loop unstable on the full linearization (spectral radius " +
@@ -205,7 +209,8 @@ dynamics::Controls HoverController::Update(double t, const NavEstimate& nav, con
 
   // flapping prediction for the next tick, with the input as the rotor will see it (saturated)
   const dynamics::Controls us = dynamics::Saturate(u, params_vehicle_);
-  const Eigen::Vector4d du_applied(us.col - u_trim_.col, us.lat - u_trim_.lat, us.lon - u_trim_.lon, us.ped - u_trim_.ped);
+  const Eigen::Vector4d du_applied(us.col - u_trim_.col, us.lat - u_trim_.lat, us.lon - u_trim_.lon,
+                                   us.ped - u_trim_.ped);
   flap_ = flap_A_ * e.head<14>() + flap_B_ * du_applied;
 
   // integrators, clamped (anti-windup)

@@ -24,10 +24,11 @@
 /// one gain holds at any heading. The controller sees only a NavEstimate (never the truth), so a
 /// navigation filter can sit in front of it.
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "dynamics/linearize.h"
 #include "dynamics/trim.h"
@@ -53,25 +54,25 @@ struct Setpoint {
 
 /// LQR weights (Bryson's rule: the largest acceptable excursion of each) and limits.
 struct ControllerParams {
-  double max_pos_error = 1.0;        ///< m
-  double max_vel_error = 1.0;        ///< m/s
-  double max_att_error = 0.1;        ///< rad
-  double max_rate_error = 0.5;       ///< rad/s
-  double max_int_pos_error = 2.0;    ///< m s
-  double max_int_yaw_error = 0.5;    ///< rad s
-  double max_col_action = 0.05;      ///< rad
-  double max_cyclic_action = 0.03;   ///< rad
-  double max_ped_action = 0.1;       ///< rad
-  double max_int_pos = 5.0;          ///< m s, integrator clamp (anti-windup)
-  double max_int_yaw = 1.0;          ///< rad s
+  double max_pos_error = 1.0;       ///< m
+  double max_vel_error = 1.0;       ///< m/s
+  double max_att_error = 0.1;       ///< rad
+  double max_rate_error = 0.5;      ///< rad/s
+  double max_int_pos_error = 2.0;   ///< m s
+  double max_int_yaw_error = 0.5;   ///< rad s
+  double max_col_action = 0.05;     ///< rad
+  double max_cyclic_action = 0.03;  ///< rad
+  double max_ped_action = 0.1;      ///< rad
+  double max_int_pos = 5.0;         ///< m s, integrator clamp (anti-windup)
+  double max_int_yaw = 1.0;         ///< rad s
 };
 const std::vector<FieldSpec<ControllerParams>>& ControllerParamSpecs();
 
 class HoverController {
  public:
   /// Designs the gain (throws SetupError if the closed loop is not stable on the full model).
-  HoverController(const ControllerParams& params, const dynamics::TrimResult& trim,
-                  const dynamics::LinearModel& linear, const dynamics::VehicleParams& vehicle, double dt);
+  HoverController(const ControllerParams& params, const dynamics::TrimResult& trim, const dynamics::LinearModel& linear,
+                  const dynamics::VehicleParams& vehicle, double dt);
 
   /// Sets the integrators so that the first output equals `u_hold` (the trim the plant starts in,
   /// e.g. in a mean wind the design trim did not have), and the flapping prediction to its error.
@@ -97,10 +98,10 @@ class HoverController {
   dynamics::VehicleParams params_vehicle_;
   double dt_;
   dynamics::Controls u_trim_;
-  Eigen::Quaterniond q_trim0_;   // trim attitude at heading 0
-  Eigen::MatrixXd K_;            // 4 x 18: [pos vel att rate a1 b1 | 4 integrators]
-  Eigen::MatrixXd flap_A_;       // 2 x 14 discrete flapping rows
-  Eigen::MatrixXd flap_B_;       // 2 x 4
+  Eigen::Quaterniond q_trim0_;                      // trim attitude at heading 0
+  Eigen::MatrixXd K_;                               // 4 x 18: [pos vel att rate a1 b1 | 4 integrators]
+  Eigen::MatrixXd flap_A_;                          // 2 x 14 discrete flapping rows
+  Eigen::MatrixXd flap_B_;                          // 2 x 4
   Eigen::Vector2d flap_ = Eigen::Vector2d::Zero();  // predicted flapping error (rad)
   Eigen::Vector4d z_ = Eigen::Vector4d::Zero();
   double spectral_radius_ = 0.0;

@@ -1,4 +1,3 @@
-#include "sim/errors.h"
 #include "sim/fdi_config.h"
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include "fdi/io/model_io.h"
 #include "fdi/io/threshold_io.h"
 #include "sensors/measurement.h"
+#include "sim/errors.h"
 
 namespace helisim::sim {
 namespace {
@@ -109,7 +109,8 @@ void ReadFdiSection(common::YamlMap m, double sample_dt, FdiSection* out, const 
   if (m.Has("collapse_of") && !(collapse_s > 0.0)) m.Fail("collapse_of", "needs collapse_window > 0");
   for (const char* key : {"smoothing", "collapse_window", "collapse_of"})
     if (m.Has(key) && m.Has("residuals"))
-      m.Fail(key, "applies to the default residuals; with residuals: give each its own smoothing (samples) and collapse");
+      m.Fail(key,
+             "applies to the default residuals; with residuals: give each its own smoothing (samples) and collapse");
   if ((smoothing_s > 0.0 || collapse_s > 0.0) && c.structure == fdi::BankStructure::kDedicated) {
     auto samples = [](double s, double dt) { return std::max(1, static_cast<int>(std::lround(s / dt))); };
     for (const auto& model : f.bank.models)
@@ -132,7 +133,8 @@ void ReadFdiSection(common::YamlMap m, double sample_dt, FdiSection* out, const 
           c.residuals.push_back(spec);
         }
   } else if (smoothing_s > 0.0 || collapse_s > 0.0) {
-    m.Fail(m.Has("smoothing") ? "smoothing" : "collapse_window", "applies to the dedicated structure's default residuals");
+    m.Fail(m.Has("smoothing") ? "smoothing" : "collapse_window",
+           "applies to the dedicated structure's default residuals");
   }
   for (common::YamlMap r : m.MapList("residuals")) {
     fdi::ResidualSpec spec;
@@ -144,14 +146,16 @@ void ReadFdiSection(common::YamlMap m, double sample_dt, FdiSection* out, const 
     spec.collapse_of = fdi::ParseCollapseSignal(r.Choice("collapse_of", "increment", {"increment", "error"}));
     if (r.Has("collapse_of") && !spec.collapse) r.Fail("collapse_of", "needs collapse: true");
     if (!spec.weights.empty() && spec.weights.size() != (spec.outputs.empty() ? 1 : spec.outputs.size()))
-      r.Fail("weights", "needs one weight per output (" + std::to_string(spec.outputs.empty() ? 1 : spec.outputs.size()) + ")");
+      r.Fail("weights",
+             "needs one weight per output (" + std::to_string(spec.outputs.empty() ? 1 : spec.outputs.size()) + ")");
     r.Finish();
     c.residuals.push_back(spec);
   }
   {
     common::YamlMap e = m.Map("envelope");
     c.envelope.enabled = e.Bool("enabled", true);
-    c.envelope.max_horizontal_speed = e.Number("max_horizontal_speed", c.envelope.max_horizontal_speed, 0.0, 1e3, "m/s");
+    c.envelope.max_horizontal_speed =
+        e.Number("max_horizontal_speed", c.envelope.max_horizontal_speed, 0.0, 1e3, "m/s");
     c.envelope.max_vertical_speed = e.Number("max_vertical_speed", c.envelope.max_vertical_speed, 0.0, 1e3, "m/s");
     c.envelope.max_pitch = e.Number("max_pitch_deg", c.envelope.max_pitch / kDeg, 0.0, 90.0, "deg") * kDeg;
     c.envelope.max_roll = e.Number("max_roll_deg", c.envelope.max_roll / kDeg, 0.0, 180.0, "deg") * kDeg;
@@ -163,10 +167,10 @@ void ReadFdiSection(common::YamlMap m, double sample_dt, FdiSection* out, const 
       f.thresholds_file = m.Resolve(m.String("thresholds", ""));
       try {
         ApplyThresholdFile(f.thresholds_file, explicit_detector, &c);
-      } catch (const ScenarioError& e) {
-        m.Fail("thresholds", e.what());
       } catch (const fdi::InputError& e) {
         m.Fail("thresholds", std::string("cannot read the thresholds file: ") + e.what());
+      } catch (const ScenarioError& e) {
+        m.Fail("thresholds", e.what());
       }
     } else {
       common::YamlMap t = m.Map("thresholds");

@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "sim/scenario.h"
 #include "common/yaml.h"
+#include "sim/scenario.h"
 
 namespace helisim::sim {
 

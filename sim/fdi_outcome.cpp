@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "sim/summary.h"
 #include "common/yaml.h"
+#include "sim/summary.h"
 
 namespace helisim::sim {
 
@@ -129,8 +129,10 @@ void AppendFdiLogColumns(const std::vector<std::string>& residual_channels, bool
   for (const auto& ch : residual_channels) {
     columns->push_back({"res_" + ch, "-", "FDI residual R_k (seed paper eq. 4.1) of the channel at t"});
     if (with_statistic)
-      columns->push_back({"stat_" + ch, "-", "FDI detector statistic of the channel at t (compared with its threshold)"});
-    columns->push_back({"alarm_" + ch, "0/1/2", "FDI state of the channel at t: 0 none, 1 warning (outside the envelope), 2 alarm"});
+      columns->push_back(
+          {"stat_" + ch, "-", "FDI detector statistic of the channel at t (compared with its threshold)"});
+    columns->push_back(
+        {"alarm_" + ch, "0/1/2", "FDI state of the channel at t: 0 none, 1 warning (outside the envelope), 2 alarm"});
   }
   columns->push_back({"fdi_envelope", "0/1", "1 while the vehicle is inside the identification envelope"});
 }
@@ -146,16 +148,17 @@ void WriteFdiLogValues(const fdi::FdiMonitor& monitor, bool with_statistic, std:
   (*row)[(*i)++] = monitor.inside_envelope() ? 1.0 : 0.0;
 }
 
-std::string FdiOutcomeJson(const std::vector<FaultOutcome>& faults, const std::vector<ChannelFalseAlarms>& false_alarms) {
+std::string FdiOutcomeJson(const std::vector<FaultOutcome>& faults,
+                           const std::vector<ChannelFalseAlarms>& false_alarms) {
   auto num = [](double v) { return std::isfinite(v) ? common::FormatDouble(v) : std::string("null"); };
   std::ostringstream o;
   o << "  \"faults\": [";
   for (size_t i = 0; i < faults.size(); ++i) {
     const auto& f = faults[i];
-    o << (i ? ",\n" : "\n") << "    {\"channel\": " << common::JsonString(f.channel) << ", \"type\": " << common::JsonString(f.type)
-      << ", \"onset_s\": " << num(f.onset_s) << ", \"end_s\": " << num(f.end_s)
-      << ", \"detected\": " << (f.detected ? "true" : "false") << ", \"detected_by\": "
-      << (f.detected_by.empty() ? std::string("null") : common::JsonString(f.detected_by))
+    o << (i ? ",\n" : "\n") << "    {\"channel\": " << common::JsonString(f.channel)
+      << ", \"type\": " << common::JsonString(f.type) << ", \"onset_s\": " << num(f.onset_s)
+      << ", \"end_s\": " << num(f.end_s) << ", \"detected\": " << (f.detected ? "true" : "false")
+      << ", \"detected_by\": " << (f.detected_by.empty() ? std::string("null") : common::JsonString(f.detected_by))
       << ", \"detection_time_s\": " << (f.detected ? num(f.detection_time_s) : std::string("null"))
       << ", \"peak_statistic\": " << num(f.peak_statistic) << "}";
   }

@@ -16,7 +16,6 @@
 
 #include <array>
 #include <cstdint>
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -43,12 +42,12 @@ class FdiTrace {
 
  private:
   int NameIndex(const std::string& name);
-  std::vector<std::string> names_;     // isolated channel names, in first-seen order
-  std::vector<std::vector<int16_t>> iso_;    // [residual][sample]: index into names_ (global: varies)
-  std::vector<int16_t> output_name_;         // monitor output -> index into names_
-  std::vector<int16_t> residual_name_;       // residual -> index into names_ of its own name
-  std::vector<char> used_;                   // per name: isolated by some residual at some sample
-  std::vector<int16_t> use_order_;           // names in the order they were first isolated
+  std::vector<std::string> names_;         // isolated channel names, in first-seen order
+  std::vector<std::vector<int16_t>> iso_;  // [residual][sample]: index into names_ (global: varies)
+  std::vector<int16_t> output_name_;       // monitor output -> index into names_
+  std::vector<int16_t> residual_name_;     // residual -> index into names_ of its own name
+  std::vector<char> used_;                 // per name: isolated by some residual at some sample
+  std::vector<int16_t> use_order_;         // names in the order they were first isolated
   std::vector<std::string> residuals_;
   std::vector<std::vector<uint8_t>> alarm_;  // [residual][sample]
   std::vector<std::vector<float>> stat_;     // [residual][sample], persistent statistic
@@ -66,6 +65,7 @@ void WriteFdiLogValues(const fdi::FdiMonitor& monitor, bool with_statistic, std:
 
 /// The "faults" and "false_alarms" members of summary.json (two JSON members, no braces, indented
 /// by two spaces, no trailing comma).
-std::string FdiOutcomeJson(const std::vector<FaultOutcome>& faults, const std::vector<ChannelFalseAlarms>& false_alarms);
+std::string FdiOutcomeJson(const std::vector<FaultOutcome>& faults,
+                           const std::vector<ChannelFalseAlarms>& false_alarms);
 
 }  // namespace helisim::sim

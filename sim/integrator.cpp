@@ -1,5 +1,10 @@
 #include "sim/integrator.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_butcher_erk.h>
 #include <cvode/cvode.h>
@@ -9,11 +14,6 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include <algorithm>
-#include <cmath>
-#include <cstdlib>
-#include <cstring>
-
 namespace helisim::sim {
 namespace {
 
@@ -22,10 +22,8 @@ struct MethodName {
   const char* name;
 };
 constexpr MethodName kMethodNames[] = {
-    {IntegratorMethod::kArkodeErk, "arkode_erk"},
-    {IntegratorMethod::kArkodeErkFixed, "arkode_erk_fixed"},
-    {IntegratorMethod::kArkodeDirk, "arkode_dirk"},
-    {IntegratorMethod::kCvodeBdf, "cvode_bdf"},
+    {IntegratorMethod::kArkodeErk, "arkode_erk"},   {IntegratorMethod::kArkodeErkFixed, "arkode_erk_fixed"},
+    {IntegratorMethod::kArkodeDirk, "arkode_dirk"}, {IntegratorMethod::kCvodeBdf, "cvode_bdf"},
     {IntegratorMethod::kCvodeAdams, "cvode_adams"},
 };
 
@@ -83,10 +81,10 @@ const std::vector<std::string>& IntegratorMethodNames() {
 
 const std::vector<std::string>& ErkTableNames() {
   static const std::vector<std::string> names = {
-      "ARKODE_HEUN_EULER_2_1_2",   "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3",
-      "ARKODE_ZONNEVELD_5_3_4",    "ARKODE_ARK436L2SA_ERK_6_3_4",   "ARKODE_SAYFY_ABURUB_6_3_4",
-      "ARKODE_CASH_KARP_6_4_5",    "ARKODE_FEHLBERG_6_4_5",         "ARKODE_DORMAND_PRINCE_7_4_5",
-      "ARKODE_ARK548L2SA_ERK_8_4_5", "ARKODE_VERNER_8_5_6",         "ARKODE_FEHLBERG_13_7_8"};
+      "ARKODE_HEUN_EULER_2_1_2",     "ARKODE_BOGACKI_SHAMPINE_4_2_3", "ARKODE_ARK324L2SA_ERK_4_2_3",
+      "ARKODE_ZONNEVELD_5_3_4",      "ARKODE_ARK436L2SA_ERK_6_3_4",   "ARKODE_SAYFY_ABURUB_6_3_4",
+      "ARKODE_CASH_KARP_6_4_5",      "ARKODE_FEHLBERG_6_4_5",         "ARKODE_DORMAND_PRINCE_7_4_5",
+      "ARKODE_ARK548L2SA_ERK_8_4_5", "ARKODE_VERNER_8_5_6",           "ARKODE_FEHLBERG_13_7_8"};
   return names;
 }
 
@@ -124,8 +122,10 @@ struct Integrator::Impl {
 
   ~Impl() {
     if (mem) {
-      if (arkode) ARKStepFree(&mem);
-      else CVodeFree(&mem);
+      if (arkode)
+        ARKStepFree(&mem);
+      else
+        CVodeFree(&mem);
     }
     if (nls) SUNNonlinSolFree(nls);
     if (ls) SUNLinSolFree(ls);
@@ -221,7 +221,8 @@ void Integrator::Restart(double t0, const double* x0) {
     Check(ARKStepSetErrHandlerFn(s.mem, ErrHandler, &s.last_error), "ARKStepSetErrHandlerFn");
     Check(ARKStepSStolerances(s.mem, options_.rtol, options_.atol), "ARKStepSStolerances");
     Check(ARKStepSetMaxNumSteps(s.mem, options_.max_steps_per_tick), "ARKStepSetMaxNumSteps");
-    if (s.system->NumRoots() > 0) Check(ARKStepRootInit(s.mem, s.system->NumRoots(), RootTrampoline), "ARKStepRootInit");
+    if (s.system->NumRoots() > 0)
+      Check(ARKStepRootInit(s.mem, s.system->NumRoots(), RootTrampoline), "ARKStepRootInit");
   } else {
     Check(CVodeSetUserData(s.mem, s.system), "CVodeSetUserData");
     Check(CVodeSetErrHandlerFn(s.mem, ErrHandler, &s.last_error), "CVodeSetErrHandlerFn");
@@ -279,8 +280,8 @@ AdvanceResult Integrator::AdvanceTo(double t_out, double* x) {
     result.ok = false;
     result.flag = flag;
     char* name = s.arkode ? ARKStepGetReturnFlagName(flag) : CVodeGetReturnFlagName(flag);
-    result.message = std::string(name ? name : "unknown SUNDIALS failure") +
-                     (s.last_error.empty() ? "" : " (" + s.last_error + ")");
+    result.message =
+        std::string(name ? name : "unknown SUNDIALS failure") + (s.last_error.empty() ? "" : " (" + s.last_error + ")");
     std::free(name);  // SUNDIALS allocates the name with malloc
     return result;
   }

@@ -50,10 +50,10 @@ const std::vector<std::string>& ErkTableNames();
 
 struct IntegratorOptions {
   IntegratorMethod method = IntegratorMethod::kArkodeErk;
-  double rtol = 1e-4;          ///< relative tolerance (-), adaptive methods
-  double atol = 1e-6;          ///< absolute tolerance (state units), adaptive methods
-  double fixed_step = 0.005;   ///< s, fixed-step method (the tick is split into equal steps <= this)
-  std::string erk_table;       ///< ARKODE ERK Butcher table name, empty = method's default
+  double rtol = 1e-4;         ///< relative tolerance (-), adaptive methods
+  double atol = 1e-6;         ///< absolute tolerance (state units), adaptive methods
+  double fixed_step = 0.005;  ///< s, fixed-step method (the tick is split into equal steps <= this)
+  std::string erk_table;      ///< ARKODE ERK Butcher table name, empty = method's default
   long max_steps_per_tick = 20000;
 };
 
@@ -71,11 +71,11 @@ struct IntegratorError : std::runtime_error {
 /// Outcome of one AdvanceTo(): integrator failure is a result of a run, not a program error.
 struct AdvanceResult {
   bool ok = true;
-  std::vector<double> root_times;  ///< s, zero crossings of the root functions located in the interval
+  std::vector<double> root_times;                ///< s, zero crossings of the root functions located in the interval
   std::vector<std::vector<double>> root_states;  ///< the state at each root
   std::vector<int> root_directions;  ///< per root: -1 the (first) root function decreased through 0, +1 increased
-  int flag = 0;                ///< SUNDIALS return flag when !ok
-  std::string message;         ///< why it failed
+  int flag = 0;                      ///< SUNDIALS return flag when !ok
+  std::string message;               ///< why it failed
 };
 
 class Integrator {

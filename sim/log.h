@@ -66,9 +66,15 @@ class TeeLog final : public LogSink {
  public:
   void Add(LogSink* sink) { sinks_.push_back(sink); }
   bool empty() const { return sinks_.empty(); }
-  void Begin(const std::vector<LogColumn>& c) override { for (auto* s : sinks_) s->Begin(c); }
-  void Row(const std::vector<double>& v) override { for (auto* s : sinks_) s->Row(v); }
-  void End() override { for (auto* s : sinks_) s->End(); }
+  void Begin(const std::vector<LogColumn>& c) override {
+    for (auto* s : sinks_) s->Begin(c);
+  }
+  void Row(const std::vector<double>& v) override {
+    for (auto* s : sinks_) s->Row(v);
+  }
+  void End() override {
+    for (auto* s : sinks_) s->End();
+  }
 
  private:
   std::vector<LogSink*> sinks_;

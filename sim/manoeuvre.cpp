@@ -23,18 +23,24 @@ std::string ChannelName(Channel channel) {
 
 std::string ManoeuvreTypeName(ManoeuvreType type) {
   switch (type) {
-    case ManoeuvreType::k3211: return "3211";
-    case ManoeuvreType::kDoublet: return "doublet";
-    case ManoeuvreType::kSweep: return "sweep";
+    case ManoeuvreType::k3211:
+      return "3211";
+    case ManoeuvreType::kDoublet:
+      return "doublet";
+    case ManoeuvreType::kSweep:
+      return "sweep";
   }
   return "?";
 }
 
 double Manoeuvre::Length() const {
   switch (type) {
-    case ManoeuvreType::k3211: return 7.0 * unit_time;
-    case ManoeuvreType::kDoublet: return 2.0 * unit_time;
-    case ManoeuvreType::kSweep: return duration;
+    case ManoeuvreType::k3211:
+      return 7.0 * unit_time;
+    case ManoeuvreType::kDoublet:
+      return 2.0 * unit_time;
+    case ManoeuvreType::kSweep:
+      return duration;
   }
   return 0.0;
 }
@@ -65,8 +71,10 @@ double Manoeuvre::Offset(double t) const {
       }
       const double taper_len = std::min(1.0, 0.25 * T);
       double w = 1.0;
-      if (tau < taper_len) w = 0.5 * (1.0 - std::cos(M_PI * tau / taper_len));
-      else if (T - tau < taper_len) w = 0.5 * (1.0 - std::cos(M_PI * (T - tau) / taper_len));
+      if (tau < taper_len)
+        w = 0.5 * (1.0 - std::cos(M_PI * tau / taper_len));
+      else if (T - tau < taper_len)
+        w = 0.5 * (1.0 - std::cos(M_PI * (T - tau) / taper_len));
       return amplitude * w * std::sin(phase);
     }
   }

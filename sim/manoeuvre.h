@@ -21,13 +21,13 @@ std::string ManoeuvreTypeName(ManoeuvreType type);
 struct Manoeuvre {
   ManoeuvreType type = ManoeuvreType::k3211;
   Channel channel = Channel::kLon;
-  double start = 0.0;       ///< s, onset
-  double amplitude = 0.0;   ///< rad at the rotor, added to the controller output
-  double unit_time = 0.5;   ///< s, the 3211's / doublet's unit pulse length dt
-  double f0 = 0.1;          ///< Hz, sweep start frequency
-  double f1 = 3.0;          ///< Hz, sweep end frequency
-  double duration = 30.0;   ///< s, sweep length (3211: 7 dt, doublet: 2 dt, set automatically)
-  bool log_sweep = true;    ///< sweep frequency exponential (true) or linear in time
+  double start = 0.0;      ///< s, onset
+  double amplitude = 0.0;  ///< rad at the rotor, added to the controller output
+  double unit_time = 0.5;  ///< s, the 3211's / doublet's unit pulse length dt
+  double f0 = 0.1;         ///< Hz, sweep start frequency
+  double f1 = 3.0;         ///< Hz, sweep end frequency
+  double duration = 30.0;  ///< s, sweep length (3211: 7 dt, doublet: 2 dt, set automatically)
+  bool log_sweep = true;   ///< sweep frequency exponential (true) or linear in time
 
   /// Length of the manoeuvre (s).
   double Length() const;

@@ -1,10 +1,10 @@
 #include "sim/navigation.h"
 
-#include "dynamics/rotation.h"
-
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include "dynamics/rotation.h"
 
 namespace helisim::sim {
 
@@ -30,7 +30,9 @@ Eigen::Quaterniond ExpQ(const Vec3& phi) {
 
 Vec3 Euler(const Eigen::Quaterniond& q) { return dynamics::EulerZyx(q); }
 
-Eigen::Quaterniond FromEuler(double roll, double pitch, double yaw) { return dynamics::QuatFromEulerZyx(roll, pitch, yaw); }
+Eigen::Quaterniond FromEuler(double roll, double pitch, double yaw) {
+  return dynamics::QuatFromEulerZyx(roll, pitch, yaw);
+}
 
 double WrapPi(double a) {
   a = std::fmod(a + kPi, 2.0 * kPi);
@@ -66,28 +68,46 @@ struct Reader {
 const std::vector<FieldSpec<NavParams>>& NavParamSpecs() {
   using P = NavParams;
   static const std::vector<FieldSpec<P>> specs = {
-      {"gyro_noise_density", &P::gyro_noise_density, "rad/s/sqrt(Hz)", 1e-7, 1.0, "ADIS16448 (RotorS / PX4 Gazebo)", "gyro white noise density (angle random walk)"},
-      {"accel_noise_density", &P::accel_noise_density, "m/s^2/sqrt(Hz)", 1e-6, 10.0, "ADIS16448 (RotorS / PX4 Gazebo)", "accelerometer white noise density"},
-      {"gyro_bias_random_walk", &P::gyro_bias_random_walk, "rad/s^2/sqrt(Hz)", 0.0, 1.0, "ADIS16448 (RotorS / PX4 Gazebo)", "gyro bias random walk"},
-      {"accel_bias_random_walk", &P::accel_bias_random_walk, "m/s^3/sqrt(Hz)", 0.0, 10.0, "ADIS16448 (RotorS / PX4 Gazebo)", "accelerometer bias random walk"},
-      {"gps_pos_sigma_ne", &P::gps_pos_sigma_ne, "m", 1e-4, 1e3, "carrier-phase DGPS class", "GPS horizontal position noise"},
-      {"gps_pos_sigma_d", &P::gps_pos_sigma_d, "m", 1e-4, 1e3, "carrier-phase DGPS class", "GPS vertical position noise"},
+      {"gyro_noise_density", &P::gyro_noise_density, "rad/s/sqrt(Hz)", 1e-7, 1.0, "ADIS16448 (RotorS / PX4 Gazebo)",
+       "gyro white noise density (angle random walk)"},
+      {"accel_noise_density", &P::accel_noise_density, "m/s^2/sqrt(Hz)", 1e-6, 10.0, "ADIS16448 (RotorS / PX4 Gazebo)",
+       "accelerometer white noise density"},
+      {"gyro_bias_random_walk", &P::gyro_bias_random_walk, "rad/s^2/sqrt(Hz)", 0.0, 1.0,
+       "ADIS16448 (RotorS / PX4 Gazebo)", "gyro bias random walk"},
+      {"accel_bias_random_walk", &P::accel_bias_random_walk, "m/s^3/sqrt(Hz)", 0.0, 10.0,
+       "ADIS16448 (RotorS / PX4 Gazebo)", "accelerometer bias random walk"},
+      {"gps_pos_sigma_ne", &P::gps_pos_sigma_ne, "m", 1e-4, 1e3, "carrier-phase DGPS class",
+       "GPS horizontal position noise"},
+      {"gps_pos_sigma_d", &P::gps_pos_sigma_d, "m", 1e-4, 1e3, "carrier-phase DGPS class",
+       "GPS vertical position noise"},
       {"gps_vel_sigma_ne", &P::gps_vel_sigma_ne, "m/s", 1e-4, 1e2, "DGPS class", "GPS horizontal velocity noise"},
       {"gps_vel_sigma_d", &P::gps_vel_sigma_d, "m/s", 1e-4, 1e2, "DGPS class", "GPS vertical velocity noise"},
-      {"gps_lever_x", &P::gps_lever_x, "m", -10.0, 10.0, "vehicle geometry", "GPS antenna position from the c.g., body x"},
-      {"gps_lever_y", &P::gps_lever_y, "m", -10.0, 10.0, "vehicle geometry", "GPS antenna position from the c.g., body y"},
-      {"gps_lever_z", &P::gps_lever_z, "m", -10.0, 10.0, "vehicle geometry", "GPS antenna position from the c.g., body z"},
-      {"gps_latency", &P::gps_latency, "s", 0.0, 1.0, "receiver datasheet class (0.1-0.2 s typical)", "age of a GPS sample at arrival"},
-      {"gps_reset_timeout", &P::gps_reset_timeout, "s", 0.1, 1e4, "design choice", "reset to GPS after all samples were rejected this long"},
-      {"mag_heading_sigma", &P::mag_heading_sigma, "rad", 1e-4, 1.0, "design choice (iron, noise)", "heading noise of one magnetometer sample"},
-      {"mag_norm_tolerance", &P::mag_norm_tolerance, "-", 0.0, 10.0, "design choice", "relative field-norm deviation that rejects a mag sample"},
-      {"baro_datum_time", &P::baro_datum_time, "s", 0.0, 600.0, "design choice", "time over which the baro datum is averaged before fusion"},
+      {"gps_lever_x", &P::gps_lever_x, "m", -10.0, 10.0, "vehicle geometry",
+       "GPS antenna position from the c.g., body x"},
+      {"gps_lever_y", &P::gps_lever_y, "m", -10.0, 10.0, "vehicle geometry",
+       "GPS antenna position from the c.g., body y"},
+      {"gps_lever_z", &P::gps_lever_z, "m", -10.0, 10.0, "vehicle geometry",
+       "GPS antenna position from the c.g., body z"},
+      {"gps_latency", &P::gps_latency, "s", 0.0, 1.0, "receiver datasheet class (0.1-0.2 s typical)",
+       "age of a GPS sample at arrival"},
+      {"gps_reset_timeout", &P::gps_reset_timeout, "s", 0.1, 1e4, "design choice",
+       "reset to GPS after all samples were rejected this long"},
+      {"mag_heading_sigma", &P::mag_heading_sigma, "rad", 1e-4, 1.0, "design choice (iron, noise)",
+       "heading noise of one magnetometer sample"},
+      {"mag_norm_tolerance", &P::mag_norm_tolerance, "-", 0.0, 10.0, "design choice",
+       "relative field-norm deviation that rejects a mag sample"},
+      {"baro_datum_time", &P::baro_datum_time, "s", 0.0, 600.0, "design choice",
+       "time over which the baro datum is averaged before fusion"},
       {"baro_sigma", &P::baro_sigma, "m", 1e-3, 1e2, "MEMS barometer class", "barometric altitude noise"},
       {"sonar_sigma", &P::sonar_sigma, "m", 1e-4, 10.0, "ultrasonic rangefinder class", "sonar range noise"},
-      {"sonar_max_tilt", &P::sonar_max_tilt, "rad", 0.0, 1.4, "design choice (beam width)", "no sonar update beyond this tilt"},
-      {"sonar_lever_x", &P::sonar_lever_x, "m", -10.0, 10.0, "vehicle geometry", "sonar position from the c.g., body x"},
-      {"sonar_lever_y", &P::sonar_lever_y, "m", -10.0, 10.0, "vehicle geometry", "sonar position from the c.g., body y"},
-      {"sonar_lever_z", &P::sonar_lever_z, "m", -10.0, 10.0, "vehicle geometry", "sonar position from the c.g., body z"},
+      {"sonar_max_tilt", &P::sonar_max_tilt, "rad", 0.0, 1.4, "design choice (beam width)",
+       "no sonar update beyond this tilt"},
+      {"sonar_lever_x", &P::sonar_lever_x, "m", -10.0, 10.0, "vehicle geometry",
+       "sonar position from the c.g., body x"},
+      {"sonar_lever_y", &P::sonar_lever_y, "m", -10.0, 10.0, "vehicle geometry",
+       "sonar position from the c.g., body y"},
+      {"sonar_lever_z", &P::sonar_lever_z, "m", -10.0, 10.0, "vehicle geometry",
+       "sonar position from the c.g., body z"},
       {"gate_gps_pos", &P::gate_gps_pos, "-", 0.1, 1e9, "chi-square 3 dof, p = 0.999", "NIS gate, GPS position"},
       {"gate_gps_vel", &P::gate_gps_vel, "-", 0.1, 1e9, "chi-square 3 dof, p = 0.999", "NIS gate, GPS velocity"},
       {"gate_mag", &P::gate_mag, "-", 0.1, 1e9, "chi-square 1 dof, p = 0.999", "NIS gate, magnetometer heading"},
@@ -97,8 +117,10 @@ const std::vector<FieldSpec<NavParams>>& NavParamSpecs() {
       {"init_vel_sigma", &P::init_vel_sigma, "m/s", 1e-4, 1e3, "design choice", "initial velocity uncertainty"},
       {"init_tilt_sigma", &P::init_tilt_sigma, "rad", 1e-5, 1.0, "design choice", "initial roll/pitch uncertainty"},
       {"init_yaw_sigma", &P::init_yaw_sigma, "rad", 1e-5, 3.2, "design choice", "initial heading uncertainty"},
-      {"init_gyro_bias_sigma", &P::init_gyro_bias_sigma, "rad/s", 1e-7, 1.0, "ADIS16448 turn-on bias 0.5 deg/s", "initial gyro bias uncertainty"},
-      {"init_accel_bias_sigma", &P::init_accel_bias_sigma, "m/s^2", 1e-6, 10.0, "ADIS16448 turn-on bias 0.196 m/s^2", "initial accelerometer bias uncertainty"},
+      {"init_gyro_bias_sigma", &P::init_gyro_bias_sigma, "rad/s", 1e-7, 1.0, "ADIS16448 turn-on bias 0.5 deg/s",
+       "initial gyro bias uncertainty"},
+      {"init_accel_bias_sigma", &P::init_accel_bias_sigma, "m/s^2", 1e-6, 10.0, "ADIS16448 turn-on bias 0.196 m/s^2",
+       "initial accelerometer bias uncertainty"},
   };
   return specs;
 }
@@ -108,8 +130,7 @@ NavigationFilter::NavigationFilter(const NavParams& params, const Eigen::Vector3
   const std::string bad = ValidateFields(params_, NavParamSpecs());
   if (!bad.empty()) throw NavError("Invalid navigation parameters. " + bad);
   if (!(dt > 0.0 && dt < 1.0)) throw NavError("NavigationFilter: dt = " + std::to_string(dt) + ", need 0 < dt < 1 s");
-  if (!Finite3(mag_field_W) || mag_field_W.head<2>().norm() <= 1e-6 * mag_field_W.norm() ||
-      mag_field_W.norm() == 0.0)
+  if (!Finite3(mag_field_W) || mag_field_W.head<2>().norm() <= 1e-6 * mag_field_W.norm() || mag_field_W.norm() == 0.0)
     throw NavError("NavigationFilter: the Earth field must be finite with a non-zero horizontal component");
   delay_ticks_ = static_cast<int>(std::lround(params_.gps_latency / dt_));
 }
@@ -123,8 +144,7 @@ NavigationFilter::Mat15 NavigationFilter::InitialCovariance() const {
 }
 
 void NavigationFilter::Initialize(const NavEstimate& initial) {
-  if (!Finite3(initial.p_W) || !Finite3(initial.v_W) || !initial.q_WB.coeffs().allFinite() ||
-      initial.q_WB.norm() < 0.5)
+  if (!Finite3(initial.p_W) || !Finite3(initial.v_W) || !initial.q_WB.coeffs().allFinite() || initial.q_WB.norm() < 0.5)
     throw NavError("NavigationFilter::Initialize: non-finite or degenerate initial estimate");
   Entry e;
   e.t = std::nan("");
@@ -362,11 +382,11 @@ void NavigationFilter::ApplyLocal(Entry* e, bool count) {
         if (in.t - baro_t0_ >= params_.baro_datum_time - 1e-9) baro_offset_ = baro_sum_ / baro_n_;
       }
     } else {
-    Eigen::Matrix<double, 1, 1> y(in.baro_alt + baro_offset_ + e->x.p_W.z());
-    Eigen::Matrix<double, 1, 15> H = Eigen::Matrix<double, 1, 15>::Zero();
-    H(0, kErrPos + 2) = -1.0;
-    Eigen::Matrix<double, 1, 1> R(params_.baro_sigma * params_.baro_sigma);
-    GatedUpdate<1>(e, y, H, R, params_.gate_baro, NavSensor::kBaro, count);
+      Eigen::Matrix<double, 1, 1> y(in.baro_alt + baro_offset_ + e->x.p_W.z());
+      Eigen::Matrix<double, 1, 15> H = Eigen::Matrix<double, 1, 15>::Zero();
+      H(0, kErrPos + 2) = -1.0;
+      Eigen::Matrix<double, 1, 1> R(params_.baro_sigma * params_.baro_sigma);
+      GatedUpdate<1>(e, y, H, R, params_.gate_baro, NavSensor::kBaro, count);
     }
   }
   // sonar: range = h / cos(tilt)
@@ -450,8 +470,8 @@ NavEstimate NavigationFilter::Update(const NavInputs& in) {
   }
   const Entry& last = buf_.back();
   if (std::isfinite(last.t) && std::abs(in.t - last.t - dt_) > 0.01 * dt_)
-    throw NavError("NavigationFilter::Update: t = " + std::to_string(in.t) + " does not follow t = " +
-                   std::to_string(last.t) + " by dt = " + std::to_string(dt_));
+    throw NavError("NavigationFilter::Update: t = " + std::to_string(in.t) +
+                   " does not follow t = " + std::to_string(last.t) + " by dt = " + std::to_string(dt_));
   Entry e;
   Propagate(last, in, &e);
   ApplyLocal(&e, true);

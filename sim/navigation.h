@@ -62,13 +62,14 @@
 /// velocity are reset to GPS (counted in gps_resets()): recovers from a wrong estimate that the
 /// gate would otherwise lock out forever.
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <array>
 #include <deque>
 #include <limits>
 #include <stdexcept>
 #include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "dynamics/param_spec.h"
 #include "sim/controller.h"
@@ -82,7 +83,14 @@ struct NavError : std::runtime_error {
 };
 
 /// Error-state indices (blocks of 3).
-enum NavErrorIndex : int { kErrPos = 0, kErrVel = 3, kErrAtt = 6, kErrGyroBias = 9, kErrAccelBias = 12, kNavErrStates = 15 };
+enum NavErrorIndex : int {
+  kErrPos = 0,
+  kErrVel = 3,
+  kErrAtt = 6,
+  kErrGyroBias = 9,
+  kErrAccelBias = 12,
+  kNavErrStates = 15
+};
 
 /// Navigation filter parameters. YAML (scenario `navigation:` node), e.g.
 /// \code
@@ -91,45 +99,45 @@ enum NavErrorIndex : int { kErrPos = 0, kErrVel = 3, kErrAtt = 6, kErrGyroBias =
 /// Defaults: IMU figures of the ADIS16448 class (RotorS / PX4 Gazebo), carrier-phase DGPS class GPS.
 struct NavParams {
   // IMU process noise
-  double gyro_noise_density = 3.39e-4;      ///< rad/s/sqrt(Hz), angle random walk N_g
-  double accel_noise_density = 4.0e-3;      ///< m/s^2/sqrt(Hz), velocity random walk N_a
-  double gyro_bias_random_walk = 3.88e-5;   ///< rad/s^2/sqrt(Hz), N_bg
-  double accel_bias_random_walk = 6.0e-3;   ///< m/s^3/sqrt(Hz), N_ba
+  double gyro_noise_density = 3.39e-4;     ///< rad/s/sqrt(Hz), angle random walk N_g
+  double accel_noise_density = 4.0e-3;     ///< m/s^2/sqrt(Hz), velocity random walk N_a
+  double gyro_bias_random_walk = 3.88e-5;  ///< rad/s^2/sqrt(Hz), N_bg
+  double accel_bias_random_walk = 6.0e-3;  ///< m/s^3/sqrt(Hz), N_ba
   // GPS
-  double gps_pos_sigma_ne = 0.05;           ///< m, horizontal position noise (1 sigma)
-  double gps_pos_sigma_d = 0.10;            ///< m, vertical position noise
-  double gps_vel_sigma_ne = 0.05;           ///< m/s
-  double gps_vel_sigma_d = 0.10;            ///< m/s
-  double gps_lever_x = 0.0;                 ///< m, antenna position r_gps_B from the c.g., body x
-  double gps_lever_y = 0.0;                 ///< m, body y
-  double gps_lever_z = 0.0;                 ///< m, body z (negative: above the c.g.)
-  double gps_latency = 0.0;                 ///< s, age of a GPS sample when it arrives
-  double gps_reset_timeout = 5.0;           ///< s, all GPS position samples rejected this long -> reset
+  double gps_pos_sigma_ne = 0.05;  ///< m, horizontal position noise (1 sigma)
+  double gps_pos_sigma_d = 0.10;   ///< m, vertical position noise
+  double gps_vel_sigma_ne = 0.05;  ///< m/s
+  double gps_vel_sigma_d = 0.10;   ///< m/s
+  double gps_lever_x = 0.0;        ///< m, antenna position r_gps_B from the c.g., body x
+  double gps_lever_y = 0.0;        ///< m, body y
+  double gps_lever_z = 0.0;        ///< m, body z (negative: above the c.g.)
+  double gps_latency = 0.0;        ///< s, age of a GPS sample when it arrives
+  double gps_reset_timeout = 5.0;  ///< s, all GPS position samples rejected this long -> reset
   // magnetometer
-  double mag_heading_sigma = 0.03;          ///< rad, heading noise of one magnetometer sample
-  double mag_norm_tolerance = 0.3;          ///< -, reject if | |m_B| / |m_W| - 1 | exceeds this
+  double mag_heading_sigma = 0.03;  ///< rad, heading noise of one magnetometer sample
+  double mag_norm_tolerance = 0.3;  ///< -, reject if | |m_B| / |m_W| - 1 | exceeds this
   // barometer
-  double baro_sigma = 0.5;                  ///< m
-  double baro_datum_time = 5.0;             ///< s, the baro datum is averaged this long before fusion
+  double baro_sigma = 0.5;       ///< m
+  double baro_datum_time = 5.0;  ///< s, the baro datum is averaged this long before fusion
   // sonar
-  double sonar_sigma = 0.03;                ///< m
-  double sonar_max_tilt = 0.5;              ///< rad, no sonar update beyond this tilt
-  double sonar_lever_x = 0.0;               ///< m, sonar position r_sonar_B, body x
-  double sonar_lever_y = 0.0;               ///< m
-  double sonar_lever_z = 0.0;               ///< m
+  double sonar_sigma = 0.03;    ///< m
+  double sonar_max_tilt = 0.5;  ///< rad, no sonar update beyond this tilt
+  double sonar_lever_x = 0.0;   ///< m, sonar position r_sonar_B, body x
+  double sonar_lever_y = 0.0;   ///< m
+  double sonar_lever_z = 0.0;   ///< m
   // innovation gates (chi-square thresholds on the NIS); defaults: probability 0.999
-  double gate_gps_pos = 16.27;              ///< -, 3 degrees of freedom
-  double gate_gps_vel = 16.27;              ///< -, 3 dof
-  double gate_mag = 10.83;                  ///< -, 1 dof
-  double gate_baro = 10.83;                 ///< -, 1 dof
-  double gate_sonar = 10.83;                ///< -, 1 dof
+  double gate_gps_pos = 16.27;  ///< -, 3 degrees of freedom
+  double gate_gps_vel = 16.27;  ///< -, 3 dof
+  double gate_mag = 10.83;      ///< -, 1 dof
+  double gate_baro = 10.83;     ///< -, 1 dof
+  double gate_sonar = 10.83;    ///< -, 1 dof
   // initial uncertainty (1 sigma)
-  double init_pos_sigma = 1.0;              ///< m
-  double init_vel_sigma = 0.5;              ///< m/s
-  double init_tilt_sigma = 0.05;            ///< rad, roll and pitch
-  double init_yaw_sigma = 0.2;              ///< rad
-  double init_gyro_bias_sigma = 0.0087;     ///< rad/s (0.5 deg/s turn-on bias)
-  double init_accel_bias_sigma = 0.196;     ///< m/s^2 (20 mg turn-on bias)
+  double init_pos_sigma = 1.0;           ///< m
+  double init_vel_sigma = 0.5;           ///< m/s
+  double init_tilt_sigma = 0.05;         ///< rad, roll and pitch
+  double init_yaw_sigma = 0.2;           ///< rad
+  double init_gyro_bias_sigma = 0.0087;  ///< rad/s (0.5 deg/s turn-on bias)
+  double init_accel_bias_sigma = 0.196;  ///< m/s^2 (20 mg turn-on bias)
 
   Eigen::Vector3d r_gps_B() const { return {gps_lever_x, gps_lever_y, gps_lever_z}; }
   Eigen::Vector3d r_sonar_B() const { return {sonar_lever_x, sonar_lever_y, sonar_lever_z}; }
@@ -160,9 +168,9 @@ enum class NavSensor : int { kGpsPos = 0, kGpsVel, kMag, kBaro, kSonar, kCount }
 
 /// Update statistics of one sensor.
 struct NavSensorStats {
-  int accepted = 0;  ///< updates applied
-  int rejected = 0;  ///< failed the gate (or, magnetometer, the norm check)
-  int skipped = 0;   ///< not applicable (sonar out of range / too tilted, baro while its datum is averaged)
+  int accepted = 0;       ///< updates applied
+  int rejected = 0;       ///< failed the gate (or, magnetometer, the norm check)
+  int skipped = 0;        ///< not applicable (sonar out of range / too tilted, baro while its datum is averaged)
   double last_nis = 0.0;  ///< NIS of the last gated sample (accepted or rejected)
 };
 
@@ -226,7 +234,7 @@ class NavigationFilter {
   };
 
   void Propagate(const Entry& prev, const NavInputs& in, Entry* next) const;
-  void ApplyLocal(Entry* e, bool count);          // mag, baro, sonar of e->in
+  void ApplyLocal(Entry* e, bool count);  // mag, baro, sonar of e->in
   void ApplyGps(Entry* e, const NavInputs& gps, bool count);
   template <int M>
   bool GatedUpdate(Entry* e, const Eigen::Matrix<double, M, 1>& y, const Eigen::Matrix<double, M, 15>& H,
@@ -248,9 +256,9 @@ class NavigationFilter {
   double baro_offset_ = std::numeric_limits<double>::quiet_NaN();  // m, baro datum; NaN: not yet fixed
   double baro_sum_ = 0.0;  // m, sum of -p_D_hat - baro_alt while averaging the datum
   int baro_n_ = 0;
-  double baro_t0_ = 0.0;   // s, time of the first baro sample
+  double baro_t0_ = 0.0;                                                // s, time of the first baro sample
   double gps_reject_since_ = std::numeric_limits<double>::quiet_NaN();  // s, measurement time of the
-                                                                     // first of consecutive rejections; NaN: none
+                                                                        // first of consecutive rejections; NaN: none
 };
 
 }  // namespace helisim::sim

@@ -2,21 +2,21 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "dynamics/linearize.h"
 #include "dynamics/rotation.h"
 #include "dynamics/vehicle.h"
-#include "sim/errors.h"
-#include "sim/fdi_outcome.h"
-#include "sim/wind.h"
-#include "sim/world.h"
-#include "sim/navigation.h"
 #include "fdi/monitor.h"
 #include "sensors/faults.h"
 #include "sensors/suite.h"
+#include "sim/errors.h"
+#include "sim/fdi_outcome.h"
+#include "sim/navigation.h"
+#include "sim/wind.h"
+#include "sim/world.h"
 
 namespace helisim::sim {
 namespace {
@@ -106,7 +106,8 @@ bool WithinSafety(const Scenario& s, const State& x, const Eigen::Vector3d& v_W,
     *reason = buf + why;
     return false;
   }
-  if (world.CollidesWithObstacle(x.segment<3>(dynamics::kPosN), dynamics::AttitudeOf(x).normalized(), CollisionBox{}, &why)) {
+  if (world.CollidesWithObstacle(x.segment<3>(dynamics::kPosN), dynamics::AttitudeOf(x).normalized(), CollisionBox{},
+                                 &why)) {
     *status = RunStatus::kCrashed;
     *reason = "collision with " + why;
     return false;
@@ -170,11 +171,16 @@ class StageTimer {
 
 std::string RunStatusName(RunStatus status) {
   switch (status) {
-    case RunStatus::kCompleted: return "completed";
-    case RunStatus::kCrashed: return "crashed";
-    case RunStatus::kDiverged: return "diverged";
-    case RunStatus::kIntegratorFailure: return "integrator_failure";
-    case RunStatus::kInterrupted: return "interrupted";
+    case RunStatus::kCompleted:
+      return "completed";
+    case RunStatus::kCrashed:
+      return "crashed";
+    case RunStatus::kDiverged:
+      return "diverged";
+    case RunStatus::kIntegratorFailure:
+      return "integrator_failure";
+    case RunStatus::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }
@@ -183,14 +189,16 @@ std::vector<LogColumn> LogColumnsFor(const Scenario& s) {
   std::vector<LogColumn> cols = LogColumns();
   for (int i = 0; i < sensors::kNumChannels; ++i) {
     const auto c = static_cast<sensors::Channel>(i);
-    cols.push_back({sensors::ChannelName(c), sensors::ChannelUnit(c), "sensor reading held by the flight software at t"});
+    cols.push_back(
+        {sensors::ChannelName(c), sensors::ChannelUnit(c), "sensor reading held by the flight software at t"});
   }
   for (sensors::Group g : {sensors::kGroupGps, sensors::kGroupMag, sensors::kGroupBaro, sensors::kGroupSonar})
     cols.push_back({std::string(sensors::GroupName(g)) + "_new", "0/1", "a fresh sample arrived at t"});
-  const char* est[] = {"est_roll", "est_pitch", "est_yaw", "est_vel_x", "est_vel_y", "est_vel_z",
-                       "est_pos_x", "est_pos_y", "est_pos_z"};
+  const char* est[] = {"est_roll",  "est_pitch", "est_yaw",   "est_vel_x", "est_vel_y",
+                       "est_vel_z", "est_pos_x", "est_pos_y", "est_pos_z"};
   const char* est_units[] = {"rad", "rad", "rad", "m/s", "m/s", "m/s", "m", "m", "m"};
-  for (int i = 0; i < 9; ++i) cols.push_back({est[i], est_units[i], "navigation estimate at t (what the controller used)"});
+  for (int i = 0; i < 9; ++i)
+    cols.push_back({est[i], est_units[i], "navigation estimate at t (what the controller used)"});
   for (int c : FaultyChannels(s))
     cols.push_back({std::string("fault_") + sensors::ChannelName(static_cast<sensors::Channel>(c)), "0/1",
                     "1 where a fault is active on the channel at t"});
@@ -274,7 +282,7 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
   std::vector<int> fdi_in;   // 0 col, 1 lat, 2 lon, 3 ped of each monitor input
   std::unique_ptr<fdi::GeneralizedObservers> stand_in;
   std::vector<int> stand_in_out, stand_in_in;
-  std::vector<char> declared(sensors::kNumChannels, 0);    // a channel the FDI declared faulty
+  std::vector<char> declared(sensors::kNumChannels, 0);  // a channel the FDI declared faulty
   std::vector<char> reconfigured(sensors::kNumChannels, 0);
   auto control_index = [](const std::string& name) {
     static const char* kNames[] = {"u_col", "u_lat", "u_lon", "u_ped"};
@@ -299,8 +307,8 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
     if (s.fdi.reconfigure) {
       const fdi::StateSpaceModel& full = s.fdi.reconfiguration_model;
       if (std::abs(full.dt - dt) > 1e-9 * dt)
-        throw SetupError("the reconfiguration model's dt (" + common::FormatDouble(full.dt) + " s) must be the control tick (" +
-                         common::FormatDouble(dt) + " s)");
+        throw SetupError("the reconfiguration model's dt (" + common::FormatDouble(full.dt) +
+                         " s) must be the control tick (" + common::FormatDouble(dt) + " s)");
       stand_in = std::make_unique<fdi::GeneralizedObservers>(full);
       for (const auto& n : full.outputs) stand_in_out.push_back(channel_index(n));
       for (const auto& n : full.inputs) stand_in_in.push_back(control_index(n));
@@ -361,7 +369,8 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
     };
     sensors::Readings rd_nav = rd;
     if (stand_in) {
-      for (size_t i = 0; i < stand_in_in.size(); ++i) su[static_cast<Eigen::Index>(i)] = control_value(u_prev, stand_in_in[i]);
+      for (size_t i = 0; i < stand_in_in.size(); ++i)
+        su[static_cast<Eigen::Index>(i)] = control_value(u_prev, stand_in_in[i]);
       for (size_t j = 0; j < stand_in_out.size(); ++j) sy[static_cast<Eigen::Index>(j)] = rd.value[stand_in_out[j]];
       if (su.allFinite() && sy.allFinite()) {
         stand_in->Step(su, sy);
@@ -371,8 +380,9 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
           rd_nav.value[c] = stand_in->Prediction(static_cast<int>(j))[static_cast<Eigen::Index>(j)];
           if (!reconfigured[c]) {
             reconfigured[c] = 1;
-            result.events.push_back({t, "reconfiguration", sensors::ChannelName(static_cast<sensors::Channel>(c)),
-                                     "the navigation filter takes the observer estimate that does not use this sensor"});
+            result.events.push_back(
+                {t, "reconfiguration", sensors::ChannelName(static_cast<sensors::Channel>(c)),
+                 "the navigation filter takes the observer estimate that does not use this sensor"});
           }
         }
       }
@@ -394,13 +404,18 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
       }
       NavInputs in;
       in.t = t;
-      in.gyro_B = Eigen::Vector3d(rd_nav.value[sensors::kGyroX], rd_nav.value[sensors::kGyroY], rd_nav.value[sensors::kGyroZ]);
-      in.acc_B = Eigen::Vector3d(rd_nav.value[sensors::kAccX], rd_nav.value[sensors::kAccY], rd_nav.value[sensors::kAccZ]);
+      in.gyro_B =
+          Eigen::Vector3d(rd_nav.value[sensors::kGyroX], rd_nav.value[sensors::kGyroY], rd_nav.value[sensors::kGyroZ]);
+      in.acc_B =
+          Eigen::Vector3d(rd_nav.value[sensors::kAccX], rd_nav.value[sensors::kAccY], rd_nav.value[sensors::kAccZ]);
       in.gps_new = rd_nav.fresh[sensors::kGroupGps];
-      in.gps_p_W = Eigen::Vector3d(rd_nav.value[sensors::kGpsX], rd_nav.value[sensors::kGpsY], rd_nav.value[sensors::kGpsZ]);
-      in.gps_v_W = Eigen::Vector3d(rd_nav.value[sensors::kGpsVx], rd_nav.value[sensors::kGpsVy], rd_nav.value[sensors::kGpsVz]);
+      in.gps_p_W =
+          Eigen::Vector3d(rd_nav.value[sensors::kGpsX], rd_nav.value[sensors::kGpsY], rd_nav.value[sensors::kGpsZ]);
+      in.gps_v_W =
+          Eigen::Vector3d(rd_nav.value[sensors::kGpsVx], rd_nav.value[sensors::kGpsVy], rd_nav.value[sensors::kGpsVz]);
       in.mag_new = rd_nav.fresh[sensors::kGroupMag];
-      in.mag_B = Eigen::Vector3d(rd_nav.value[sensors::kMagX], rd_nav.value[sensors::kMagY], rd_nav.value[sensors::kMagZ]);
+      in.mag_B =
+          Eigen::Vector3d(rd_nav.value[sensors::kMagX], rd_nav.value[sensors::kMagY], rd_nav.value[sensors::kMagZ]);
       in.baro_new = rd_nav.fresh[sensors::kGroupBaro];
       in.baro_alt = rd_nav.value[sensors::kBaroAlt] + baro_reference;
       in.sonar_new = rd_nav.fresh[sensors::kGroupSonar];
@@ -438,7 +453,8 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
 
     // 4. safety limits and the end of the run
     bool integrate = k < n_ticks;
-    const bool nav_finite = nav.p_W.allFinite() && nav.v_W.allFinite() && nav.q_WB.coeffs().allFinite() && nav.w_B.allFinite();
+    const bool nav_finite =
+        nav.p_W.allFinite() && nav.v_W.allFinite() && nav.q_WB.coeffs().allFinite() && nav.w_B.allFinite();
     if (!nav_finite) {
       result.status = RunStatus::kDiverged;
       result.status_reason = "the navigation estimate is not finite (a sensor fault drove the filter out of range)";
@@ -508,7 +524,8 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
             result.events.push_back({adv.root_times[r], "touchdown", "", buf});
             if (v_td > s.skids.max_touchdown_speed && !stopped) {
               result.status = RunStatus::kCrashed;
-              std::snprintf(buf, sizeof(buf), "hard touchdown at %.2f m/s (limit %.2f m/s)", v_td, s.skids.max_touchdown_speed);
+              std::snprintf(buf, sizeof(buf), "hard touchdown at %.2f m/s (limit %.2f m/s)", v_td,
+                            s.skids.max_touchdown_speed);
               result.status_reason = buf;
               result.status_time = adv.root_times[r];
               stopped = true;
@@ -581,7 +598,8 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
   }
   std::stable_sort(result.events.begin(), result.events.end(),
                    [](const RunEvent& a, const RunEvent& b) { return a.t < b.t; });
-  result.events.push_back({result.status_time, "status", "", RunStatusName(result.status) + ": " + result.status_reason});
+  result.events.push_back(
+      {result.status_time, "status", "", RunStatusName(result.status) + ": " + result.status_reason});
   if (!s.nav_from_truth) {
     const char* names[] = {"gps_pos", "gps_vel", "mag", "baro", "sonar"};
     for (int i = 0; i < static_cast<int>(NavSensor::kCount); ++i) {

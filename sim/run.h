@@ -49,13 +49,13 @@ struct RunEvent {
 
 /// What the FDI monitor made of one injected fault (summary.json `faults`).
 struct FaultOutcome {
-  std::string channel;        ///< the faulty channel
-  std::string type;           ///< stuck, drift, multiplicative, ...
-  double onset_s = 0.0;       ///< s
-  double end_s = 0.0;         ///< s (the run's end when the fault lasts)
-  bool detected = false;      ///< an alarm (level 2) on `channel` raised in [onset, end]
-  std::string detected_by;    ///< channel isolated by the first alarm raised in [onset, end] ("" if
-                              ///< none); an alarm standing since before the onset does not count
+  std::string channel;             ///< the faulty channel
+  std::string type;                ///< stuck, drift, multiplicative, ...
+  double onset_s = 0.0;            ///< s
+  double end_s = 0.0;              ///< s (the run's end when the fault lasts)
+  bool detected = false;           ///< an alarm (level 2) on `channel` raised in [onset, end]
+  std::string detected_by;         ///< channel isolated by the first alarm raised in [onset, end] ("" if
+                                   ///< none); an alarm standing since before the onset does not count
   double detection_time_s = -1.0;  ///< s from onset to the first alarm on `channel` (-1 if none)
   double peak_statistic = 0.0;     ///< max persistent statistic of `channel` in [onset, end] (ROC)
 };
@@ -69,19 +69,19 @@ struct ChannelFalseAlarms {
 
 struct RunResult {
   RunStatus status = RunStatus::kCompleted;
-  double status_time = 0.0;    ///< s, when the status was decided (end time for completed)
-  std::string status_reason;   ///< human-readable why
-  double duration_flown = 0.0; ///< s of simulated flight
-  double wall_s = 0.0;         ///< s of wall-clock time for the loop
-  long ticks = 0;              ///< control intervals integrated
+  double status_time = 0.0;     ///< s, when the status was decided (end time for completed)
+  std::string status_reason;    ///< human-readable why
+  double duration_flown = 0.0;  ///< s of simulated flight
+  double wall_s = 0.0;          ///< s of wall-clock time for the loop
+  long ticks = 0;               ///< control intervals integrated
   IntegratorStats integrator;
-  dynamics::TrimResult trim;   ///< the initial hover trim
+  dynamics::TrimResult trim;  ///< the initial hover trim
   double controller_spectral_radius = 0.0;
-  double controller_min_damping = 0.0;   ///< smallest closed-loop damping ratio, full linearization
-  StageTimes stage;            ///< filled when profiling was asked for
-  std::vector<RunEvent> events;  ///< in time order
-  std::string nav_stats;       ///< accepted/rejected updates per sensor of the navigation filter
-  bool fdi = false;            ///< the scenario had an fdi: section
+  double controller_min_damping = 0.0;           ///< smallest closed-loop damping ratio, full linearization
+  StageTimes stage;                              ///< filled when profiling was asked for
+  std::vector<RunEvent> events;                  ///< in time order
+  std::string nav_stats;                         ///< accepted/rejected updates per sensor of the navigation filter
+  bool fdi = false;                              ///< the scenario had an fdi: section
   std::vector<FaultOutcome> faults;              ///< one per injected fault and channel (with fdi)
   std::vector<ChannelFalseAlarms> false_alarms;  ///< one per residual channel (with fdi)
 
@@ -89,9 +89,9 @@ struct RunResult {
 };
 
 struct RunOptions {
-  LogSink* log = nullptr;                    ///< where rows go (none: nothing logged)
-  const std::atomic<bool>* stop = nullptr;   ///< set asynchronously (Ctrl-C) to end the run
-  bool profile = false;                      ///< measure stage times
+  LogSink* log = nullptr;                   ///< where rows go (none: nothing logged)
+  const std::atomic<bool>* stop = nullptr;  ///< set asynchronously (Ctrl-C) to end the run
+  bool profile = false;                     ///< measure stage times
   /// With an fdi: section: receives every sample's persistent statistic and residual (threshold
   /// calibration from fault-free runs). Must have the monitor's residual channels.
   fdi::ThresholdCalibrator* calibrator = nullptr;

@@ -1,6 +1,4 @@
-#include "sim/errors.h"
 #include "sim/scenario.h"
-#include "sim/fdi_config.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +8,8 @@
 
 #include "fdi/errors.h"
 #include "fdi/io/model_io.h"
+#include "sim/errors.h"
+#include "sim/fdi_config.h"
 
 namespace helisim::sim {
 namespace {
@@ -95,7 +95,8 @@ void ReadSensors(common::YamlMap m, double control_dt, sensors::SensorParams* sp
   m.Finish();
 }
 
-Eigen::Vector3d Vec3(common::YamlMap& m, const std::string& key, const Eigen::Vector3d& def, double lim, const std::string& unit) {
+Eigen::Vector3d Vec3(common::YamlMap& m, const std::string& key, const Eigen::Vector3d& def, double lim,
+                     const std::string& unit) {
   const auto v = m.Numbers(key, {def.x(), def.y(), def.z()}, 3, -lim, lim, unit);
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
@@ -176,8 +177,8 @@ sensors::FaultSpec ReadFault(common::YamlMap m, double duration) {
   f.duration = std::numeric_limits<double>::infinity();
   // each type has its own magnitude keys; another type's key is a mistake, not something to ignore
   static const std::map<std::string, std::set<std::string>> kTypeKeys = {
-      {"stuck", {"value"}},         {"drift", {"offset", "rate"}},       {"multiplicative", {"factor"}},
-      {"noise", {"sigma"}},         {"spikes", {"rate", "size"}},        {"intermittent", {"rate", "dropout_duration"}},
+      {"stuck", {"value"}}, {"drift", {"offset", "rate"}}, {"multiplicative", {"factor"}},
+      {"noise", {"sigma"}}, {"spikes", {"rate", "size"}},  {"intermittent", {"rate", "dropout_duration"}},
       {"delay", {"delay"}}};
   const std::set<std::string>& own = kTypeKeys.at(type);
   for (const auto& spec : sensors::FaultSpecNumberSpecs()) {
@@ -190,7 +191,8 @@ sensors::FaultSpec ReadFault(common::YamlMap m, double duration) {
   for (const auto& spec : sensors::FaultSpecNumberSpecs()) {
     if (std::string(spec.key) == "start") {
       f.start = m.RequiredNumber("start", 0.0, 1e6, "s");
-      if (f.start >= duration) m.Fail("start", "the fault starts after the end of the run (" + common::FormatDouble(duration) + " s)");
+      if (f.start >= duration)
+        m.Fail("start", "the fault starts after the end of the run (" + common::FormatDouble(duration) + " s)");
       continue;
     }
     if (std::string(spec.key) == "duration" && !m.Has("duration")) continue;  // permanent
@@ -226,10 +228,13 @@ sensors::FaultSpec ReadFault(common::YamlMap m, double duration) {
       }
     } else if (m.Has("reference_max")) {
       // one number for every channel of the target, or one per channel
-      if (m.IsList("reference_max")) f.reference_max = m.Numbers("reference_max", {}, n, 1e-12, 1e12);
-      else f.reference_max = {m.Number("reference_max", 1.0, 1e-12, 1e12)};
+      if (m.IsList("reference_max"))
+        f.reference_max = m.Numbers("reference_max", {}, n, 1e-12, 1e12);
+      else
+        f.reference_max = {m.Number("reference_max", 1.0, 1e-12, 1e12)};
     } else {
-      m.FailHere("fraction: true needs reference_max (number or one per channel) or reference_from (a model or bank file)");
+      m.FailHere(
+          "fraction: true needs reference_max (number or one per channel) or reference_from (a model or bank file)");
     }
   }
   m.Finish();
@@ -313,7 +318,9 @@ Setpoint ReadSetpoint(common::YamlMap m, const InitialCondition& ic) {
 Manoeuvre ReadManoeuvre(common::YamlMap m) {
   Manoeuvre man;
   const std::string type = m.Choice("type", "3211", {"3211", "doublet", "sweep"});
-  man.type = type == "3211" ? ManoeuvreType::k3211 : type == "doublet" ? ManoeuvreType::kDoublet : ManoeuvreType::kSweep;
+  man.type = type == "3211"      ? ManoeuvreType::k3211
+             : type == "doublet" ? ManoeuvreType::kDoublet
+                                 : ManoeuvreType::kSweep;
   const std::string ch = m.Choice("channel", "", {"col", "lat", "lon", "ped"});
   ParseChannel(ch, &man.channel);
   // a manoeuvre after the end of a shortened run (--duration) simply does not happen
@@ -353,7 +360,8 @@ Scenario LoadScenario(const std::string& path, const ScenarioOverrides& override
   {
     const double ticks = s.duration * s.control_rate;
     if (std::abs(ticks - std::round(ticks)) > 1e-6 * std::max(1.0, ticks))
-      top.Fail("duration", "must be a whole number of control ticks (1/control_rate = " + common::FormatDouble(1.0 / s.control_rate) + " s)");
+      top.Fail("duration", "must be a whole number of control ticks (1/control_rate = " +
+                               common::FormatDouble(1.0 / s.control_rate) + " s)");
   }
   const std::string sensor_file = ReadVehicle(top.Map("vehicle"), &s.vehicle, &s.skids);
   ReadEnvironment(top.Map("environment"), &s.environment);
@@ -369,10 +377,13 @@ Scenario LoadScenario(const std::string& path, const ScenarioOverrides& override
   double last_t = 0.0;
   for (common::YamlMap m : top.MapList("setpoints")) {
     Setpoint sp = ReadSetpoint(m, s.initial);
-    if (sp.t0 < last_t) m.Fail("t", "set points must be listed in time order (previous t = " + common::FormatDouble(last_t) + " s)");
+    if (sp.t0 < last_t)
+      m.Fail("t", "set points must be listed in time order (previous t = " + common::FormatDouble(last_t) + " s)");
     last_t = sp.t0;
-    if (sp.t0 == 0.0) s.setpoints[0] = sp;
-    else s.setpoints.push_back(sp);
+    if (sp.t0 == 0.0)
+      s.setpoints[0] = sp;
+    else
+      s.setpoints.push_back(sp);
   }
   for (common::YamlMap m : top.MapList("manoeuvres")) s.manoeuvres.push_back(ReadManoeuvre(m));
   ReadSafety(top.Map("safety"), &s.safety);

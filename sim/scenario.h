@@ -40,28 +40,28 @@
 #include <string>
 #include <vector>
 
+#include "common/yaml.h"
+#include "dynamics/contact.h"
 #include "dynamics/vehicle.h"
 #include "fdi/monitor.h"
+#include "sensors/faults.h"
+#include "sensors/suite.h"
 #include "sim/controller.h"
 #include "sim/integrator.h"
 #include "sim/manoeuvre.h"
-#include "sensors/faults.h"
-#include "sensors/suite.h"
-#include "dynamics/contact.h"
 #include "sim/navigation.h"
 #include "sim/wind.h"
 #include "sim/world.h"
-#include "common/yaml.h"
 
 namespace helisim::sim {
 
 constexpr int kScenarioFormatVersion = 1;
 
 struct InitialCondition {
-  double north = 0.0;        ///< m
-  double east = 0.0;         ///< m
-  double altitude = 20.0;    ///< m above the ground
-  double heading = 0.0;      ///< rad (file: heading_deg)
+  double north = 0.0;      ///< m
+  double east = 0.0;       ///< m
+  double altitude = 20.0;  ///< m above the ground
+  double heading = 0.0;    ///< rad (file: heading_deg)
 };
 
 /// Safety limits end a run (crashed or diverged). They are not the identification envelope.
@@ -97,22 +97,22 @@ struct SafetyLimits {
 /// \endcode
 struct FdiSection {
   bool enabled = false;
-  std::string bank_file;              ///< path as resolved (relative to the working directory)
+  std::string bank_file;  ///< path as resolved (relative to the working directory)
   fdi::Bank bank;
   fdi::MonitorConfig monitor;
-  std::string thresholds_file;        ///< "" when inline or absent
-  bool envelope_from_truth = false;   ///< envelope.source: truth (default: navigation)
+  std::string thresholds_file;       ///< "" when inline or absent
+  bool envelope_from_truth = false;  ///< envelope.source: truth (default: navigation)
   bool reconfigure = false;
   std::string reconfiguration_model_file;
   fdi::StateSpaceModel reconfiguration_model;
 };
 
 struct Scenario {
-  std::string file;                 ///< the scenario file it came from
+  std::string file;  ///< the scenario file it came from
   std::string name;
   uint64_t seed = 1;
-  double duration = 60.0;           ///< s
-  double control_rate = 100.0;      ///< Hz
+  double duration = 60.0;       ///< s
+  double control_rate = 100.0;  ///< Hz
   dynamics::VehicleParams vehicle;
   dynamics::Environment environment;
   InitialCondition initial;
@@ -123,24 +123,24 @@ struct Scenario {
   std::vector<Setpoint> setpoints;  ///< sorted by t0; [0] is the initial hover at t0 = 0
   std::vector<Manoeuvre> manoeuvres;
   SafetyLimits safety;
-  sensors::SensorParams sensors;            ///< sensors: (or the file the vehicle file names)
-  std::vector<sensors::FaultSpec> faults;   ///< faults: (magnitudes resolved to physical units)
-  dynamics::SkidParams skids;               ///< vehicle.skids (skid_height from the vehicle)
-  WorldParams world;                        ///< world: terrain and obstacles
-  bool nav_from_truth = false;              ///< navigation.source: truth (true) or filter
-  NavParams navigation;                     ///< navigation filter parameters
-  FdiSection fdi;                           ///< fdi: the monitor in the loop (enabled = present)
-  std::string resolved_yaml;        ///< the scenario with every default filled in
+  sensors::SensorParams sensors;           ///< sensors: (or the file the vehicle file names)
+  std::vector<sensors::FaultSpec> faults;  ///< faults: (magnitudes resolved to physical units)
+  dynamics::SkidParams skids;              ///< vehicle.skids (skid_height from the vehicle)
+  WorldParams world;                       ///< world: terrain and obstacles
+  bool nav_from_truth = false;             ///< navigation.source: truth (true) or filter
+  NavParams navigation;                    ///< navigation filter parameters
+  FdiSection fdi;                          ///< fdi: the monitor in the loop (enabled = present)
+  std::string resolved_yaml;               ///< the scenario with every default filled in
 
   double dt() const { return 1.0 / control_rate; }
-  long ticks() const;               ///< number of control intervals in `duration`
+  long ticks() const;  ///< number of control intervals in `duration`
 };
 
 /// Command-line overrides of a scenario (they appear in the resolved file).
 struct ScenarioOverrides {
   std::optional<uint64_t> seed;
   std::optional<double> duration;
-  common::Overrides key_paths;              ///< campaign-style key-path overrides
+  common::Overrides key_paths;  ///< campaign-style key-path overrides
 };
 
 /// Loads and validates a scenario. Throws ScenarioError naming file:line:col, key path, value and

@@ -1,16 +1,15 @@
 #include "sim/summary.h"
 
-#include "common/csv.h"
-#include "common/file.h"
-#include "common/format.h"
-
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
+#include "common/csv.h"
+#include "common/file.h"
+#include "common/format.h"
+#include "common/yaml.h"
 #include "sim/errors.h"
 #include "sim/fdi_outcome.h"
-#include "common/yaml.h"
 
 namespace helisim::sim {
 
@@ -38,8 +37,8 @@ std::string SummaryJson(const Scenario& s, const RunResult& r, const std::string
   o << "  \"integrator\": {\"method\": " << common::JsonString(IntegratorMethodName(s.integrator.method))
     << ", \"rtol\": " << Num(s.integrator.rtol) << ", \"atol\": " << Num(s.integrator.atol)
     << ", \"steps\": " << r.integrator.steps << ", \"rhs_evals\": " << r.integrator.rhs_evals
-    << ", \"error_test_failures\": " << r.integrator.error_test_failures
-    << ", \"restarts\": " << r.integrator.restarts << "},\n";
+    << ", \"error_test_failures\": " << r.integrator.error_test_failures << ", \"restarts\": " << r.integrator.restarts
+    << "},\n";
   o << "  \"trim\": {\"u_col\": " << Num(t.u.col) << ", \"u_lat\": " << Num(t.u.lat) << ", \"u_lon\": " << Num(t.u.lon)
     << ", \"u_ped\": " << Num(t.u.ped) << ", \"thrust_n\": " << Num(t.aux.thrust_mr)
     << ", \"torque_nm\": " << Num(t.aux.torque_mr) << ", \"induced_velocity_mps\": " << Num(t.aux.induced_velocity)
@@ -50,10 +49,11 @@ std::string SummaryJson(const Scenario& s, const RunResult& r, const std::string
   for (const auto& e : r.events) n_faults += e.kind == "fault_onset";
   o << "  \"fault_onsets\": " << n_faults << ",\n";
   if (r.fdi) {
-    o << "  \"fdi\": {\"bank\": " << common::JsonString(s.fdi.bank_file) << ", \"structure\": "
-      << common::JsonString(fdi::BankStructureName(s.fdi.monitor.structure)) << ", \"detector\": "
-      << common::JsonString(fdi::DetectorTypeName(s.fdi.monitor.detector.type)) << ", \"thresholds\": "
-      << common::JsonString(s.fdi.thresholds_file) << ", \"reconfiguration\": " << (s.fdi.reconfigure ? "true" : "false") << "},\n";
+    o << "  \"fdi\": {\"bank\": " << common::JsonString(s.fdi.bank_file)
+      << ", \"structure\": " << common::JsonString(fdi::BankStructureName(s.fdi.monitor.structure))
+      << ", \"detector\": " << common::JsonString(fdi::DetectorTypeName(s.fdi.monitor.detector.type))
+      << ", \"thresholds\": " << common::JsonString(s.fdi.thresholds_file)
+      << ", \"reconfiguration\": " << (s.fdi.reconfigure ? "true" : "false") << "},\n";
     o << FdiOutcomeJson(r.faults, r.false_alarms) << ",\n";
   }
   o << "  \"controller\": {\"closed_loop_spectral_radius\": " << Num(r.controller_spectral_radius)
@@ -65,7 +65,8 @@ std::string SummaryJson(const Scenario& s, const RunResult& r, const std::string
 std::string EventsCsv(const RunResult& r) {
   std::string o = "t,kind,channel,detail\n";
   for (const auto& e : r.events)
-    o += common::FormatDouble(e.t) + "," + common::CsvField(e.kind) + "," + common::CsvField(e.channel) + "," + common::CsvField(e.detail) + "\n";
+    o += common::FormatDouble(e.t) + "," + common::CsvField(e.kind) + "," + common::CsvField(e.channel) + "," +
+         common::CsvField(e.detail) + "\n";
   return o;
 }
 

@@ -17,5 +17,4 @@ std::string SummaryJson(const Scenario& scenario, const RunResult& result, const
 /// events.csv: a header `t,kind,channel,detail`, then one line per event in time order.
 std::string EventsCsv(const RunResult& result);
 
-
 }  // namespace helisim::sim

@@ -28,9 +28,7 @@ const Eigen::RowVector3d kOutRate(kSqrt3, 1.0 - kSqrt3, -1.0);
 
 Eigen::Matrix3d GroupA(double rho) {
   Eigen::Matrix3d a;
-  a << -1.0, 0.0, 0.0,
-       1.0, -1.0, 0.0,
-       kSqrt3 / rho, (1.0 - kSqrt3) / rho, -1.0 / rho;
+  a << -1.0, 0.0, 0.0, 1.0, -1.0, 0.0, kSqrt3 / rho, (1.0 - kSqrt3) / rho, -1.0 / rho;
   return a;
 }
 
@@ -79,9 +77,7 @@ Eigen::Matrix3d CholeskySemiDefinite(const Eigen::Matrix3d& m) {
 }
 
 // one normalized first-order Gauss-Markov step over h = dt/T: x <- e^-h x + sqrt(1 - e^-2h) n
-double GaussMarkovStep(double x, double h, double n) {
-  return std::exp(-h) * x + std::sqrt(-std::expm1(-2.0 * h)) * n;
-}
+double GaussMarkovStep(double x, double h, double n) { return std::exp(-h) * x + std::sqrt(-std::expm1(-2.0 * h)) * n; }
 
 bool IsFlag(double v) { return v == 0.0 || v == 1.0; }
 
@@ -89,23 +85,19 @@ bool IsFlag(double v) { return v == 0.0 || v == 1.0; }
 
 const std::vector<FieldSpec<WindParams>>& WindParamSpecs() {
   static const std::vector<FieldSpec<WindParams>> specs = {
-      {"mean_speed", &WindParams::mean_speed, "m/s", 0.0, 100.0, "scenario",
-       "mean horizontal wind speed"},
+      {"mean_speed", &WindParams::mean_speed, "m/s", 0.0, 100.0, "scenario", "mean horizontal wind speed"},
       {"mean_direction", &WindParams::mean_direction, "rad", -2.0 * kPi, 2.0 * kPi, "scenario",
        "direction the mean wind blows FROM, clockwise from north"},
       {"mean_down", &WindParams::mean_down, "m/s", -20.0, 20.0, "scenario",
        "vertical mean wind, NED down component (+ = downdraft)"},
       {"turbulence_enabled", &WindParams::turbulence_enabled, "-", 0.0, 1.0, "scenario",
        "1 = Dryden turbulence on, 0 = off"},
-      {"w20", &WindParams::w20, "m/s", 0.0, 50.0,
-       "MIL-F-8785C: light 15 kt = 7.717 m/s, moderate 30 kt, severe 45 kt",
+      {"w20", &WindParams::w20, "m/s", 0.0, 50.0, "MIL-F-8785C: light 15 kt = 7.717 m/s, moderate 30 kt, severe 45 kt",
        "wind speed at 20 ft, sets the turbulence intensity sigma_w = 0.1 W20"},
-      {"v_floor", &WindParams::v_floor, "m/s", 0.1, 50.0,
-       "helisim: hover formulation (see sim/wind.h)",
+      {"v_floor", &WindParams::v_floor, "m/s", 0.1, 50.0, "helisim: hover formulation (see sim/wind.h)",
        "floor of the speed that converts the spatial spectra to time"},
-      {"min_altitude", &WindParams::min_altitude, "m", 10.0 * kMetresPerFoot,
-       kMaxAltitudeFt * kMetresPerFoot, "MIL-F-8785C low-altitude model valid from 10 ft",
-       "altitude floor of the Dryden scale formulas"},
+      {"min_altitude", &WindParams::min_altitude, "m", 10.0 * kMetresPerFoot, kMaxAltitudeFt * kMetresPerFoot,
+       "MIL-F-8785C low-altitude model valid from 10 ft", "altitude floor of the Dryden scale formulas"},
       {"rates_enabled", &WindParams::rates_enabled, "-", 0.0, 1.0, "scenario",
        "1 = turbulence angular rates p, q, r on, 0 = off"},
       {"rotor_diameter", &WindParams::rotor_diameter, "m", 0.1, 50.0,
@@ -123,8 +115,7 @@ std::string ValidateWind(const WindParams& params) {
            ". Violated constraint: turbulence_enabled is 0 or 1";
   }
   if (!IsFlag(params.rates_enabled)) {
-    return "rates_enabled = " + std::to_string(params.rates_enabled) +
-           ". Violated constraint: rates_enabled is 0 or 1";
+    return "rates_enabled = " + std::to_string(params.rates_enabled) + ". Violated constraint: rates_enabled is 0 or 1";
   }
   return {};
 }
@@ -132,10 +123,8 @@ std::string ValidateWind(const WindParams& params) {
 const std::vector<FieldSpec<GustParams>>& GustParamSpecs() {
   static const std::vector<FieldSpec<GustParams>> specs = {
       {"start", &GustParams::start, "s", 0.0, 1e7, "scenario", "onset time of the gust"},
-      {"ramp", &GustParams::ramp, "s", 1e-3, 1e4, "scenario",
-       "ramp-up (and ramp-down) time T_r of the 1-cosine shape"},
-      {"hold", &GustParams::hold, "s", 0.0, 1e7, "scenario",
-       "time at full amplitude between the ramps"},
+      {"ramp", &GustParams::ramp, "s", 1e-3, 1e4, "scenario", "ramp-up (and ramp-down) time T_r of the 1-cosine shape"},
+      {"hold", &GustParams::hold, "s", 0.0, 1e7, "scenario", "time at full amplitude between the ramps"},
   };
   return specs;
 }
@@ -181,8 +170,7 @@ DrydenScales LowAltitudeDryden(double altitude_m, double w20_mps, double min_alt
 }
 
 double DrydenSigmaP(double sigma_w, double L_w, double b) {
-  return sigma_w * kPi * std::sqrt(0.1 / (b * std::cbrt(L_w * L_w))) *
-         std::pow(kPi / (4.0 * b), 1.0 / 6.0);
+  return sigma_w * kPi * std::sqrt(0.1 / (b * std::cbrt(L_w * L_w))) * std::pow(kPi / (4.0 * b), 1.0 / 6.0);
 }
 
 WindModel::WindModel(const WindParams& params, std::vector<GustParams> gusts, uint64_t seed)
@@ -194,8 +182,8 @@ WindModel::WindModel(const WindParams& params, std::vector<GustParams> gusts, ui
     if (!gerr.empty()) throw WindError("Invalid gust " + std::to_string(i) + ". " + gerr);
   }
   const double s = params_.mean_speed;
-  mean_W_ = Eigen::Vector3d(-s * std::cos(params_.mean_direction),
-                            -s * std::sin(params_.mean_direction), params_.mean_down);
+  mean_W_ =
+      Eigen::Vector3d(-s * std::cos(params_.mean_direction), -s * std::sin(params_.mean_direction), params_.mean_down);
 }
 
 void WindModel::Discretize(Group3& g, double h, double rho) const {
@@ -277,13 +265,12 @@ void WindModel::Step(double dt, double altitude_m, double airspeed_mps, double h
   x_vr_ = g_vr_.phi * x_vr_ + g_vr_.chol_q * n_vr;
   x_wq_ = g_wq_.phi * x_wq_ + g_wq_.chol_q * n_wq;
 
-  uvw_T_ = Eigen::Vector3d(sc.sigma_u * x_u_, sc.sigma_u * kOutY.dot(x_vr_),
-                           sc.sigma_w * kOutY.dot(x_wq_));
+  uvw_T_ = Eigen::Vector3d(sc.sigma_u * x_u_, sc.sigma_u * kOutY.dot(x_vr_), sc.sigma_w * kOutY.dot(x_wq_));
   if (params_.rates_enabled != 0.0) {
     // q = -(s/V)/(1 + T_q s) w = -(sigma_w pi/(4b)) (y - z);  r = +(sigma_v pi/(3b)) (y - z)
-    pqr_T_ = Eigen::Vector3d(DrydenSigmaP(sc.sigma_w, sc.L_w, b) * x_p_,
-                             -sc.sigma_w * kPi / (4.0 * b) * kOutRate.dot(x_wq_),
-                             sc.sigma_u * kPi / (3.0 * b) * kOutRate.dot(x_vr_));
+    pqr_T_ =
+        Eigen::Vector3d(DrydenSigmaP(sc.sigma_w, sc.L_w, b) * x_p_, -sc.sigma_w * kPi / (4.0 * b) * kOutRate.dot(x_wq_),
+                        sc.sigma_u * kPi / (3.0 * b) * kOutRate.dot(x_vr_));
   } else {
     pqr_T_.setZero();
   }
@@ -294,8 +281,7 @@ dynamics::Wind WindModel::Current(double t) const {
   dynamics::Wind wind;
   const double c = std::cos(heading_), s = std::sin(heading_);
   // R_WT = Rz(heading): x_T along the heading, z_T down
-  const Eigen::Vector3d turb_W(c * uvw_T_.x() - s * uvw_T_.y(), s * uvw_T_.x() + c * uvw_T_.y(),
-                               uvw_T_.z());
+  const Eigen::Vector3d turb_W(c * uvw_T_.x() - s * uvw_T_.y(), s * uvw_T_.x() + c * uvw_T_.y(), uvw_T_.z());
   wind.v_W = mean_W_ + turb_W;
   for (const auto& g : gusts_) wind.v_W += GustVelocity_W(g, t);
   wind.w_B = pqr_T_;
@@ -327,8 +313,8 @@ std::vector<double> WindModel::SaveState() const {
 
 void WindModel::RestoreState(const std::vector<double>& state) {
   if (state.size() != static_cast<size_t>(kStateSize)) {
-    throw WindError("WindModel::RestoreState: size " + std::to_string(state.size()) +
-                    ", expected " + std::to_string(kStateSize));
+    throw WindError("WindModel::RestoreState: size " + std::to_string(state.size()) + ", expected " +
+                    std::to_string(kStateSize));
   }
   if (state[0] != kStateVersion) throw WindError("WindModel::RestoreState: unknown version tag");
   for (const double v : state) {

@@ -126,15 +126,15 @@ constexpr double W20Of(TurbulenceIntensity intensity) {
 /// Wind parameters. Every field is a double so that one FieldSpec table (WindParamSpecs()) covers
 /// them all; the two switches are 0 or 1.
 struct WindParams {
-  double mean_speed = 0.0;          ///< mean horizontal wind speed S (m/s)
-  double mean_direction = 0.0;      ///< direction the mean wind blows FROM, clockwise from north (rad)
-  double mean_down = 0.0;           ///< vertical mean wind, NED down component (m/s); + = downdraft
-  double turbulence_enabled = 0.0;  ///< 1 = Dryden turbulence on, 0 = off (-)
+  double mean_speed = 0.0;                          ///< mean horizontal wind speed S (m/s)
+  double mean_direction = 0.0;                      ///< direction the mean wind blows FROM, clockwise from north (rad)
+  double mean_down = 0.0;                           ///< vertical mean wind, NED down component (m/s); + = downdraft
+  double turbulence_enabled = 0.0;                  ///< 1 = Dryden turbulence on, 0 = off (-)
   double w20 = W20Of(TurbulenceIntensity::kLight);  ///< W20, wind at 20 ft: sets sigma (m/s)
-  double v_floor = 5.0;             ///< floor of the speed V in the shaping filters (m/s)
-  double min_altitude = 10.0 * kMetresPerFoot;  ///< altitude floor of the scale formulas (m), >= 10 ft
-  double rates_enabled = 1.0;       ///< 1 = angular components p, q, r on, 0 = off (-)
-  double rotor_diameter = 1.55;     ///< b in H_p, H_q, H_r: main rotor diameter (m)
+  double v_floor = 5.0;                             ///< floor of the speed V in the shaping filters (m/s)
+  double min_altitude = 10.0 * kMetresPerFoot;      ///< altitude floor of the scale formulas (m), >= 10 ft
+  double rates_enabled = 1.0;                       ///< 1 = angular components p, q, r on, 0 = off (-)
+  double rotor_diameter = 1.55;                     ///< b in H_p, H_q, H_r: main rotor diameter (m)
 };
 
 /// Field table of WindParams (keys, units, ranges, sources). Validated by ValidateWind().
@@ -146,9 +146,9 @@ std::string ValidateWind(const WindParams& params);
 
 /// One discrete 1-cosine gust (see the file comment for the shape).
 struct GustParams {
-  double start = 0.0;  ///< onset time (s)
-  double ramp = 1.0;   ///< T_r, ramp-up time = ramp-down time (s), > 0
-  double hold = 0.0;   ///< T_h, time at full amplitude between the ramps (s), >= 0
+  double start = 0.0;                             ///< onset time (s)
+  double ramp = 1.0;                              ///< T_r, ramp-up time = ramp-down time (s), > 0
+  double hold = 0.0;                              ///< T_h, time at full amplitude between the ramps (s), >= 0
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  ///< amplitude V_m, air velocity in W (m/s)
 };
 
@@ -163,11 +163,11 @@ Eigen::Vector3d GustVelocity_W(const GustParams& gust, double t);
 
 /// Turbulence scales of the MIL-F-8785C low-altitude model at one altitude.
 struct DrydenScales {
-  double h_ft = 0.0;      ///< altitude used, after clamping to [floor, 1000 ft] (ft)
-  double L_u = 0.0;       ///< longitudinal scale length (m); L_v = L_u
-  double L_w = 0.0;       ///< vertical scale length (m)
-  double sigma_u = 0.0;   ///< longitudinal and lateral intensity (m/s); sigma_v = sigma_u
-  double sigma_w = 0.0;   ///< vertical intensity (m/s)
+  double h_ft = 0.0;     ///< altitude used, after clamping to [floor, 1000 ft] (ft)
+  double L_u = 0.0;      ///< longitudinal scale length (m); L_v = L_u
+  double L_w = 0.0;      ///< vertical scale length (m)
+  double sigma_u = 0.0;  ///< longitudinal and lateral intensity (m/s); sigma_v = sigma_u
+  double sigma_w = 0.0;  ///< vertical intensity (m/s)
 };
 
 /// Scales at `altitude_m` above ground for a given W20 (m/s); h clamped to
@@ -219,7 +219,7 @@ class WindModel {
  private:
   /// Exact discretization of one 3-state (2 for v or w, 1 for the rate filter) group.
   struct Group3 {
-    double key_h = -1.0, key_rho = -1.0;   // cache key: step in theta units, rate/linear ratio
+    double key_h = -1.0, key_rho = -1.0;  // cache key: step in theta units, rate/linear ratio
     Eigen::Matrix3d phi = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d chol_q = Eigen::Matrix3d::Zero();  // lower Cholesky factor of Qd
   };

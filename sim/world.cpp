@@ -1,19 +1,19 @@
 #include "sim/world.h"
 
-#include <btBulletCollisionCommon.h>
-#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
+#include <btBulletCollisionCommon.h>
 
 namespace helisim::sim {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kTerrainIndex = -2;          // Bullet user index of the terrain object (boxes: 0, 1, ...)
+constexpr int kTerrainIndex = -2;           // Bullet user index of the terrain object (boxes: 0, 1, ...)
 constexpr double kContactTolerance = 1e-3;  // m, penetrations shallower than this are ignored
 constexpr double kCoordLimit = 1e5;         // m
 constexpr double kObjectMargin = 0.005;     // m, Bullet collision margin of the boxes (corner rounding)
@@ -21,8 +21,7 @@ constexpr double kObjectMargin = 0.005;     // m, Bullet collision margin of the
 const char* const kSrcWorld = "scenario (world:)";
 
 btVector3 Bt(const Eigen::Vector3d& v) {
-  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),
-                   static_cast<btScalar>(v.z()));
+  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
 }
 Eigen::Vector3d Eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
@@ -39,13 +38,9 @@ std::string Num(double v) {
   s << v;
   return s.str();
 }
-std::string Vec(const Eigen::Vector3d& v) {
-  return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]";
-}
+std::string Vec(const Eigen::Vector3d& v) { return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]"; }
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
-bool Within(const Eigen::Vector3d& v, double limit) {
-  return v.allFinite() && v.cwiseAbs().maxCoeff() <= limit;
-}
+bool Within(const Eigen::Vector3d& v, double limit) { return v.allFinite() && v.cwiseAbs().maxCoeff() <= limit; }
 
 // Ray callback: closest hit, remembers the triangle index, optionally terrain only.
 struct RayCallback : btCollisionWorld::ClosestRayResultCallback {
@@ -74,8 +69,7 @@ struct ContactCallback : btCollisionWorld::ContactResultCallback {
     const btCollisionObject* other =
         w0->getCollisionObject() == self ? w1->getCollisionObject() : w0->getCollisionObject();
     const int index = other->getUserIndex();
-    if (distance < -kContactTolerance &&
-        (!hit || distance < deepest || (distance == deepest && index < hit_index))) {
+    if (distance < -kContactTolerance && (!hit || distance < deepest || (distance == deepest && index < hit_index))) {
       hit = true;
       deepest = distance;
       hit_index = index;
@@ -99,20 +93,29 @@ double RayPlane(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen:
 }  // namespace
 
 bool ParseTerrainType(const std::string& name, TerrainType* type) {
-  if (name == "flat") *type = TerrainType::kFlat;
-  else if (name == "slope") *type = TerrainType::kSlope;
-  else if (name == "height_field") *type = TerrainType::kHeightField;
-  else if (name == "mesh") *type = TerrainType::kMesh;
-  else return false;
+  if (name == "flat")
+    *type = TerrainType::kFlat;
+  else if (name == "slope")
+    *type = TerrainType::kSlope;
+  else if (name == "height_field")
+    *type = TerrainType::kHeightField;
+  else if (name == "mesh")
+    *type = TerrainType::kMesh;
+  else
+    return false;
   return true;
 }
 
 std::string TerrainTypeName(TerrainType type) {
   switch (type) {
-    case TerrainType::kFlat: return "flat";
-    case TerrainType::kSlope: return "slope";
-    case TerrainType::kHeightField: return "height_field";
-    case TerrainType::kMesh: return "mesh";
+    case TerrainType::kFlat:
+      return "flat";
+    case TerrainType::kSlope:
+      return "slope";
+    case TerrainType::kHeightField:
+      return "height_field";
+    case TerrainType::kMesh:
+      return "mesh";
   }
   return "unknown";
 }
@@ -130,10 +133,8 @@ const std::vector<FieldSpec<HeightFieldParams>>& HeightFieldParamSpecs() {
   static const std::vector<FieldSpec<P>> specs = {
       {"spacing_north", &P::spacing_north, "m", 1e-3, 1e4, kSrcWorld, "grid spacing along north"},
       {"spacing_east", &P::spacing_east, "m", 1e-3, 1e4, kSrcWorld, "grid spacing along east"},
-      {"origin_north", &P::origin_north, "m", -kCoordLimit, kCoordLimit, kSrcWorld,
-       "north of grid point (0, 0)"},
-      {"origin_east", &P::origin_east, "m", -kCoordLimit, kCoordLimit, kSrcWorld,
-       "east of grid point (0, 0)"},
+      {"origin_north", &P::origin_north, "m", -kCoordLimit, kCoordLimit, kSrcWorld, "north of grid point (0, 0)"},
+      {"origin_east", &P::origin_east, "m", -kCoordLimit, kCoordLimit, kSrcWorld, "east of grid point (0, 0)"},
   };
   return specs;
 }
@@ -141,8 +142,7 @@ const std::vector<FieldSpec<HeightFieldParams>>& HeightFieldParamSpecs() {
 const std::vector<FieldSpec<BoxObstacle>>& BoxObstacleSpecs() {
   using P = BoxObstacle;
   static const std::vector<FieldSpec<P>> specs = {
-      {"yaw", &P::yaw, "rad", -2.0 * kPi, 2.0 * kPi, kSrcWorld,
-       "box axes turned from NED about the down axis"},
+      {"yaw", &P::yaw, "rad", -2.0 * kPi, 2.0 * kPi, kSrcWorld, "box axes turned from NED about the down axis"},
   };
   return specs;
 }
@@ -162,20 +162,17 @@ std::string ValidateWorldParams(const WorldParams& w) {
                ". Violated constraint: non-zero, slope angle <= 85 deg (|n_z|/|n| >= 0.0872)";
       }
       if (!Within(w.slope.point_W, kCoordLimit)) {
-        return "slope.point = " + Vec(w.slope.point_W) +
-               ". Violated constraint: |component| <= 100000";
+        return "slope.point = " + Vec(w.slope.point_W) + ". Violated constraint: |component| <= 100000";
       }
       break;
     }
     case TerrainType::kHeightField: {
       const HeightFieldParams& h = w.height_field;
       if (h.n_north < 2 || h.n_north > 4096) {
-        return "height_field.n_north = " + std::to_string(h.n_north) +
-               ". Violated constraint: 2 <= n_north <= 4096";
+        return "height_field.n_north = " + std::to_string(h.n_north) + ". Violated constraint: 2 <= n_north <= 4096";
       }
       if (h.n_east < 2 || h.n_east > 4096) {
-        return "height_field.n_east = " + std::to_string(h.n_east) +
-               ". Violated constraint: 2 <= n_east <= 4096";
+        return "height_field.n_east = " + std::to_string(h.n_east) + ". Violated constraint: 2 <= n_east <= 4096";
       }
       const std::string e = ValidateFields(h, HeightFieldParamSpecs());
       if (!e.empty()) return "height_field." + e;
@@ -220,8 +217,7 @@ std::string ValidateWorldParams(const WorldParams& w) {
         const Eigen::Vector3d& b = m.vertices_W[m.indices[3 * t + 1]];
         const Eigen::Vector3d& c = m.vertices_W[m.indices[3 * t + 2]];
         if (!((b - a).cross(c - a).norm() > 1e-9)) {
-          return "mesh triangle " + std::to_string(t) +
-                 " has zero area. Violated constraint: non-degenerate triangles";
+          return "mesh triangle " + std::to_string(t) + " has zero area. Violated constraint: non-degenerate triangles";
         }
       }
       break;
@@ -233,10 +229,8 @@ std::string ValidateWorldParams(const WorldParams& w) {
     if (!Within(b.centre_W, kCoordLimit)) {
       return key + "centre = " + Vec(b.centre_W) + ". Violated constraint: |component| <= 100000";
     }
-    if (!b.half_extents.allFinite() || b.half_extents.minCoeff() < 1e-3 ||
-        b.half_extents.maxCoeff() > 1e4) {
-      return key + "half_extents = " + Vec(b.half_extents) +
-             ". Violated constraint: 0.001 <= each <= 10000";
+    if (!b.half_extents.allFinite() || b.half_extents.minCoeff() < 1e-3 || b.half_extents.maxCoeff() > 1e4) {
+      return key + "half_extents = " + Vec(b.half_extents) + ". Violated constraint: 0.001 <= each <= 10000";
     }
     const std::string e = ValidateFields(b, BoxObstacleSpecs());
     if (!e.empty()) return key + e;
@@ -346,8 +340,7 @@ struct World::Impl {
   }
 
   // Refines Bullet's hit at distance s_bt on object `index` (triangle `tri`) in double.
-  double Refine(int index, int tri, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                double s_bt) const {
+  double Refine(int index, int tri, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_bt) const {
     double s = std::numeric_limits<double>::quiet_NaN();
     if (index >= 0) {
       s = RayBox(index, o, d);
@@ -405,8 +398,7 @@ World::World(const WorldParams& params) : impl_(std::make_unique<Impl>()) {
         m.plane_p = params.slope.point_W;
       }
       // Bullet's plane: n . x = constant, solid below (on the side opposite to n)
-      auto shape = std::make_unique<btStaticPlaneShape>(
-          Bt(m.plane_n), static_cast<btScalar>(m.plane_n.dot(m.plane_p)));
+      auto shape = std::make_unique<btStaticPlaneShape>(Bt(m.plane_n), static_cast<btScalar>(m.plane_n.dot(m.plane_p)));
       m.AddStatic(std::move(shape), btTransform::getIdentity(), kTerrainIndex);
       break;
     }
@@ -427,15 +419,13 @@ World::World(const WorldParams& params) : impl_(std::make_unique<Impl>()) {
       zmin -= 1.0;  // a non-degenerate bounding box even for a flat grid
       zmax += 1.0;
       auto shape = std::make_unique<btHeightfieldTerrainShape>(
-          h.n_north, h.n_east, m.hf_data.data(), static_cast<btScalar>(zmin),
-          static_cast<btScalar>(zmax), 2, false);
-      shape->setLocalScaling(btVector3(static_cast<btScalar>(h.spacing_north),
-                                       static_cast<btScalar>(h.spacing_east), 1));
+          h.n_north, h.n_east, m.hf_data.data(), static_cast<btScalar>(zmin), static_cast<btScalar>(zmax), 2, false);
+      shape->setLocalScaling(
+          btVector3(static_cast<btScalar>(h.spacing_north), static_cast<btScalar>(h.spacing_east), 1));
       // the shape is centred on its bounding box: vertex (i, j) sits at
       // ((i - (n-1)/2) dn, (j - (m-1)/2) de, z - (zmin + zmax)/2) in the shape's frame
       const Eigen::Vector3d centre(h.origin_north + 0.5 * (h.n_north - 1) * h.spacing_north,
-                                   h.origin_east + 0.5 * (h.n_east - 1) * h.spacing_east,
-                                   0.5 * (zmin + zmax));
+                                   h.origin_east + 0.5 * (h.n_east - 1) * h.spacing_east, 0.5 * (zmin + zmax));
       btTransform pose = btTransform::getIdentity();
       pose.setOrigin(Bt(centre));
       m.AddStatic(std::move(shape), pose, kTerrainIndex);
@@ -453,9 +443,8 @@ World::World(const WorldParams& params) : impl_(std::make_unique<Impl>()) {
         m.mesh_z_max = std::max(m.mesh_z_max, v.z());
       }
       m.mesh_array = std::make_unique<btTriangleIndexVertexArray>(
-          static_cast<int>(m.mesh_indices.size() / 3), m.mesh_indices.data(),
-          static_cast<int>(3 * sizeof(int)), static_cast<int>(mesh.vertices_W.size()),
-          m.mesh_vertices.data(), static_cast<int>(3 * sizeof(btScalar)));
+          static_cast<int>(m.mesh_indices.size() / 3), m.mesh_indices.data(), static_cast<int>(3 * sizeof(int)),
+          static_cast<int>(mesh.vertices_W.size()), m.mesh_vertices.data(), static_cast<int>(3 * sizeof(btScalar)));
       auto shape = std::make_unique<btBvhTriangleMeshShape>(m.mesh_array.get(), true);
       m.AddStatic(std::move(shape), btTransform::getIdentity(), kTerrainIndex);
       break;
@@ -467,8 +456,7 @@ World::World(const WorldParams& params) : impl_(std::make_unique<Impl>()) {
     m.box_R.push_back(Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix());
     auto shape = std::make_unique<btBoxShape>(Bt(b.half_extents));
     shape->setMargin(static_cast<btScalar>(std::min(kObjectMargin, 0.5 * b.half_extents.minCoeff())));
-    m.AddStatic(std::move(shape),
-                BtPose(b.centre_W, Eigen::Quaterniond(m.box_R.back())), static_cast<int>(k));
+    m.AddStatic(std::move(shape), BtPose(b.centre_W, Eigen::Quaterniond(m.box_R.back())), static_cast<int>(k));
   }
 }
 
@@ -476,8 +464,7 @@ World::~World() = default;
 
 const WorldParams& World::params() const { return impl_->params; }
 
-bool World::GroundBelow(double north, double east, double* z_ground_W,
-                        Eigen::Vector3d* normal_W) const {
+bool World::GroundBelow(double north, double east, double* z_ground_W, Eigen::Vector3d* normal_W) const {
   const Impl& m = *impl_;
   bool found = false;
   double z = 0.0;
@@ -485,8 +472,8 @@ bool World::GroundBelow(double north, double east, double* z_ground_W,
   switch (m.params.terrain) {
     case TerrainType::kFlat:
     case TerrainType::kSlope:
-      z = m.plane_p.z() - (m.plane_n.x() * (north - m.plane_p.x()) +
-                           m.plane_n.y() * (east - m.plane_p.y())) / m.plane_n.z();
+      z = m.plane_p.z() -
+          (m.plane_n.x() * (north - m.plane_p.x()) + m.plane_n.y() * (east - m.plane_p.y())) / m.plane_n.z();
       n = m.plane_n;
       found = true;
       break;
@@ -501,8 +488,8 @@ bool World::GroundBelow(double north, double east, double* z_ground_W,
       m.world->rayTest(cb.m_rayFromWorld, cb.m_rayToWorld, cb);
       if (cb.hasHit()) {
         const double len = to.z() - from.z();
-        const double s = m.Refine(kTerrainIndex, cb.triangle_index, from, Eigen::Vector3d::UnitZ(),
-                                  cb.m_closestHitFraction * len);
+        const double s =
+            m.Refine(kTerrainIndex, cb.triangle_index, from, Eigen::Vector3d::UnitZ(), cb.m_closestHitFraction * len);
         z = from.z() + s;
         const int n_tri = static_cast<int>(m.params.mesh.indices.size() / 3);
         if (cb.triangle_index >= 0 && cb.triangle_index < n_tri) {
@@ -548,16 +535,15 @@ std::optional<double> World::CastRay(const Eigen::Vector3d& origin_W, const Eige
   impl_->world->rayTest(cb.m_rayFromWorld, cb.m_rayToWorld, cb);
   if (!cb.hasHit()) return std::nullopt;
   const double s_bt = cb.m_closestHitFraction * max_range;
-  const double s = impl_->Refine(cb.m_collisionObject->getUserIndex(), cb.triangle_index, origin_W,
-                                 d, s_bt);
+  const double s = impl_->Refine(cb.m_collisionObject->getUserIndex(), cb.triangle_index, origin_W, d, s_bt);
   if (s > max_range) return std::nullopt;
   return s;
 }
 
 namespace {
 
-bool Collides(btCollisionWorld* world, const WorldParams& params, btCollisionShape* shape,
-              const btTransform& pose, std::string* what) {
+bool Collides(btCollisionWorld* world, const WorldParams& params, btCollisionShape* shape, const btTransform& pose,
+              std::string* what) {
   btCollisionObject probe;
   probe.setCollisionShape(shape);
   probe.setWorldTransform(pose);
@@ -578,8 +564,8 @@ bool Collides(btCollisionWorld* world, const WorldParams& params, btCollisionSha
 
 }  // namespace
 
-bool World::CollidesWithObstacle(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB,
-                                 double radius, std::string* what) const {
+bool World::CollidesWithObstacle(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB, double radius,
+                                 std::string* what) const {
   if (!(radius > 0.0) || !std::isfinite(radius)) {
     throw std::invalid_argument("World::CollidesWithObstacle: radius must be positive");
   }
@@ -587,8 +573,8 @@ bool World::CollidesWithObstacle(const Eigen::Vector3d& p_W, const Eigen::Quater
   return Collides(impl_->world.get(), impl_->params, &sphere, BtPose(p_W, q_WB), what);
 }
 
-bool World::CollidesWithObstacle(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB,
-                                 const CollisionBox& body, std::string* what) const {
+bool World::CollidesWithObstacle(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB, const CollisionBox& body,
+                                 std::string* what) const {
   if (!body.half_extents_B.allFinite() || !(body.half_extents_B.minCoeff() > 0.0)) {
     throw std::invalid_argument("World::CollidesWithObstacle: half extents must be positive");
   }

@@ -38,13 +38,14 @@
 ///     - {name: hangar, centre: [20.0, 5.0, -2.0], half_extents: [4.0, 3.0, 2.0], yaw: 0.3}
 /// \endcode
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "dynamics/contact.h"
 #include "dynamics/param_spec.h"
@@ -85,12 +86,12 @@ struct SlopeParams {
 ///   otherwise:     h = h(i+1,j+1) + (1-fn)(h(i,j+1) - h(i+1,j+1)) + (1-fe)(h(i+1,j) - h(i+1,j+1))
 /// with fn, fe in [0, 1] the fractions inside the cell. Outside the grid there is no ground.
 struct HeightFieldParams {
-  int n_north = 2;              ///< -, grid points along north, range [2, 4096]
-  int n_east = 2;               ///< -, grid points along east, range [2, 4096]
-  double spacing_north = 1.0;   ///< m, range [1e-3, 1e4]
-  double spacing_east = 1.0;    ///< m, range [1e-3, 1e4]
-  double origin_north = 0.0;    ///< m, north of grid point (0, 0), range [-1e5, 1e5]
-  double origin_east = 0.0;     ///< m, east of grid point (0, 0), range [-1e5, 1e5]
+  int n_north = 2;                                       ///< -, grid points along north, range [2, 4096]
+  int n_east = 2;                                        ///< -, grid points along east, range [2, 4096]
+  double spacing_north = 1.0;                            ///< m, range [1e-3, 1e4]
+  double spacing_east = 1.0;                             ///< m, range [1e-3, 1e4]
+  double origin_north = 0.0;                             ///< m, north of grid point (0, 0), range [-1e5, 1e5]
+  double origin_east = 0.0;                              ///< m, east of grid point (0, 0), range [-1e5, 1e5]
   std::vector<double> elevation = {0.0, 0.0, 0.0, 0.0};  ///< m up, n_north x n_east row-major,
                                                          ///< each in [-1e4, 1e4]
 };
@@ -105,10 +106,10 @@ struct TriangleMeshParams {
 /// A box obstacle (a building, a mast): centre in W, half extents along its own axes, which are
 /// NED turned by `yaw` about the down axis (so its top face is horizontal).
 struct BoxObstacle {
-  std::string name;                                           ///< used in crash messages; may be empty
-  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();         ///< m, NED, components within 1e5
-  Eigen::Vector3d half_extents = Eigen::Vector3d::Ones();     ///< m, each in [1e-3, 1e4]
-  double yaw = 0.0;                                           ///< rad, range [-2 pi, 2 pi]
+  std::string name;                                        ///< used in crash messages; may be empty
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();      ///< m, NED, components within 1e5
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Ones();  ///< m, each in [1e-3, 1e4]
+  double yaw = 0.0;                                        ///< rad, range [-2 pi, 2 pi]
 };
 
 /// Everything the world is made of. Only the block named by `terrain` is used.
@@ -138,7 +139,7 @@ std::string ValidateWorldParams(const WorldParams& params);
 /// resting on its skids on any plane does not touch the ground with it, while a rotor or tail
 /// strike on rising terrain does.
 struct CollisionBox {
-  Eigen::Vector3d centre_B = Eigen::Vector3d(-0.125, 0.0, -0.075);  ///< m, FRD from the c.g.
+  Eigen::Vector3d centre_B = Eigen::Vector3d(-0.125, 0.0, -0.075);      ///< m, FRD from the c.g.
   Eigen::Vector3d half_extents_B = Eigen::Vector3d(0.925, 0.8, 0.175);  ///< m, along body axes
 };
 
@@ -153,8 +154,7 @@ class World : public dynamics::Terrain, public sensors::RangeFinderWorld {
   /// Highest ground surface (terrain or a box's top face) at horizontal point (north, east): its
   /// down coordinate and up-pointing unit normal. False where there is none (off a height field
   /// or a mesh and off every box). Exact in double precision (see the file comment).
-  bool GroundBelow(double north, double east, double* z_ground_W,
-                   Eigen::Vector3d* normal_W) const override;
+  bool GroundBelow(double north, double east, double* z_ground_W, Eigen::Vector3d* normal_W) const override;
 
   /// Range (m) from origin_W along dir_W (normalised here; must be non-zero) to the first surface
   /// of the terrain or a box within max_range; nullopt if none, or if max_range <= 0. Bullet's
@@ -168,13 +168,13 @@ class World : public dynamics::Terrain, public sensors::RangeFinderWorld {
   /// q_WB is unused by a sphere; it is in the signature for symmetry with the box overload.
   /// Against the terrain a sphere around the c.g. also touches the ground when the vehicle rests
   /// on its skids if radius > skid_height: prefer the CollisionBox overload for crash checks.
-  bool CollidesWithObstacle(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB,
-                            double radius, std::string* what) const;
+  bool CollidesWithObstacle(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB, double radius,
+                            std::string* what) const;
 
   /// The same with the vehicle's CollisionBox at pose (p_W, q_WB). Penetrations shallower than
   /// 1 mm are ignored (Bullet's contact tolerance). Deepest contact named when several.
-  bool CollidesWithObstacle(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB,
-                            const CollisionBox& body, std::string* what) const;
+  bool CollidesWithObstacle(const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WB, const CollisionBox& body,
+                            std::string* what) const;
 
   const WorldParams& params() const;
 

@@ -42,3 +42,7 @@ add_test(NAME layering_check_catches_a_violation
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.cmake)
 set_tests_properties(layering_check_catches_a_violation PROPERTIES
   PASS_REGULAR_EXPRESSION "2 forbidden include\\(s\\):.*dynamics/vehicle.cpp:4: #include \"sensors/rng.h\".*fdi/monitor.h:3: #include \"sim/run.h\"")
+
+# The tree is formatted by .clang-format (skipped where clang-format is not installed).
+add_test(NAME format_clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_clang_format PROPERTIES SKIP_RETURN_CODE 77)

@@ -13,7 +13,8 @@ std::vector<std::string> WriteCampaignPlots(const campaign::Campaign& c, const c
   std::vector<std::string> out;
   std::vector<std::string> cases;
   for (size_t k = 1; k < c.cells.size(); ++k)
-    if (std::find(cases.begin(), cases.end(), c.cells[k].CaseName()) == cases.end()) cases.push_back(c.cells[k].CaseName());
+    if (std::find(cases.begin(), cases.end(), c.cells[k].CaseName()) == cases.end())
+      cases.push_back(c.cells[k].CaseName());
   double tmax = 0;
   for (const auto& a : rep.cells)
     for (double t : a.times) tmax = std::max(tmax, t);
@@ -40,7 +41,8 @@ std::vector<std::string> WriteCampaignPlots(const campaign::Campaign& c, const c
           for (const auto& a : rep.cells) {
             if (a.method != m.name || a.type != t.label || a.channel != ch) continue;
             const long n = a.runs - a.failed;
-            if (n > 0) pts.emplace_back(std::stod(a.magnitude), static_cast<double>(a.detected) / static_cast<double>(n));
+            if (n > 0)
+              pts.emplace_back(std::stod(a.magnitude), static_cast<double>(a.detected) / static_cast<double>(n));
           }
           std::sort(pts.begin(), pts.end());
           for (const auto& [x, y] : pts) {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "logs/log_table.h"
-#include "fdi/io/model_io.h"
 #include "campaign/kalman_baseline.h"
+#include "fdi/io/model_io.h"
+#include "logs/log_table.h"
 #include "sim/scenario.h"
 #include "tools/commands.h"
 

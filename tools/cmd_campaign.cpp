@@ -1,6 +1,4 @@
 // helisim campaign: Monte Carlo campaigns on threads (--jobs) or MPI ranks (mpirun)
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -9,16 +7,18 @@
 #include <filesystem>
 #include <memory>
 
+#include <unistd.h>
+
 #include "campaign/campaign.h"
 #include "campaign/export.h"
 #include "campaign/mpi.h"
 #include "campaign/report.h"
 #include "campaign/runner.h"
+#include "common/file.h"
 #include "sim/errors.h"
 #include "sim/run.h"
 #include "sim/summary.h"
 #include "tools/campaign_plots.h"
-#include "common/file.h"
 #include "tools/commands.h"
 #include "tools/run_plots.h"
 
@@ -47,8 +47,10 @@ std::string Duration(double s) {
   char buf[32];
   if (!(s >= 0) || s > 1e7) return "--:--";
   const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) std::snprintf(buf, sizeof(buf), "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-  else std::snprintf(buf, sizeof(buf), "%02ld:%02ld", t / 60, t % 60);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof(buf), "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof(buf), "%02ld:%02ld", t / 60, t % 60);
   return buf;
 }
 
@@ -86,7 +88,8 @@ class Progress {
       if (p.done == p.total) std::fprintf(stderr, "\n");
     } else {
       const int decile = static_cast<int>(frac * 10);
-      if (decile == last_decile_ && std::chrono::duration<double>(now - last_).count() < 30 && p.done != p.total) return;
+      if (decile == last_decile_ && std::chrono::duration<double>(now - last_).count() < 30 && p.done != p.total)
+        return;
       if (p.done == last_done_) return;
       last_decile_ = decile;
       last_ = now;
@@ -161,10 +164,11 @@ int DoReplay(const CampaignArgs& a, const campaign::Campaign& c) {
   csv.reset();
   common::WriteFileAtomic(a.out + "/summary.json", sim::SummaryJson(sc, r, HELISIM_VERSION));
   common::WriteFileAtomic(a.out + "/events.csv", sim::EventsCsv(r));
-  common::WriteFileAtomic(a.out + "/row.csv", campaign::RunsCsvHeader(c) + campaign::FormatRunRow(campaign::RecordOf(c, plan, r)));
+  common::WriteFileAtomic(a.out + "/row.csv",
+                          campaign::RunsCsvHeader(c) + campaign::FormatRunRow(campaign::RecordOf(c, plan, r)));
   if (!a.no_plots) WriteRunPlots(sc, memory, a.out);
-  std::printf("status: %s (%s); outputs in %s/ (row.csv is the run's runs.csv row)\n", sim::RunStatusName(r.status).c_str(),
-              r.status_reason.c_str(), a.out.c_str());
+  std::printf("status: %s (%s); outputs in %s/ (row.csv is the run's runs.csv row)\n",
+              sim::RunStatusName(r.status).c_str(), r.status_reason.c_str(), a.out.c_str());
   return r.status == sim::RunStatus::kInterrupted ? 130 : 0;
 }
 
@@ -190,7 +194,8 @@ int DoCampaign(const CampaignArgs& a) {
   auto prev_term = std::signal(SIGTERM, OnCampaignSignal);
   Progress progress(a.quiet || rank != 0);
   if (rank == 0 && !a.quiet)
-    std::fprintf(stderr, "campaign %s: %ld runs (%zu methods x %ld), %ld calibration runs per method, %d jobs x %d ranks\n",
+    std::fprintf(stderr,
+                 "campaign %s: %ld runs (%zu methods x %ld), %ld calibration runs per method, %d jobs x %d ranks\n",
                  c.name.c_str(), c.total_runs(), c.methods.size(), c.runs_per_method(),
                  c.calibration.enabled ? c.calibration.runs : 0L, a.jobs, size);
   campaign::CampaignRunOptions opt;
@@ -218,8 +223,8 @@ int DoCampaign(const CampaignArgs& a) {
   if (rank != 0) return s.interrupted ? 130 : 0;
 
   if (!s.complete) {
-    std::fprintf(stderr, "campaign: %ld of %ld runs done%s; finish with: helisim campaign %s --out %s --resume\n", s.done,
-                 s.total, s.interrupted ? " (interrupted)" : "", a.file.c_str(), a.out.c_str());
+    std::fprintf(stderr, "campaign: %ld of %ld runs done%s; finish with: helisim campaign %s --out %s --resume\n",
+                 s.done, s.total, s.interrupted ? " (interrupted)" : "", a.file.c_str(), a.out.c_str());
     return s.interrupted ? 130 : 0;
   }
   const campaign::CampaignReport rep = campaign::BuildCampaignReport(c, a.out, s.thresholds);
@@ -227,21 +232,23 @@ int DoCampaign(const CampaignArgs& a) {
   std::vector<std::string> plots;
   if (c.outputs.plots && !a.no_plots) plots = WriteCampaignPlots(c, rep, a.out);
   std::string extra = "  \"session\": {\"flown\": " + std::to_string(s.done - s.resumed) +
-                      ", \"resumed\": " + std::to_string(s.resumed) + ", \"wall_s\": " + common::FormatDouble(s.wall_s) +
-                      ", \"jobs\": " + std::to_string(a.jobs) + ", \"ranks\": " + std::to_string(size) + "}";
+                      ", \"resumed\": " + std::to_string(s.resumed) +
+                      ", \"wall_s\": " + common::FormatDouble(s.wall_s) + ", \"jobs\": " + std::to_string(a.jobs) +
+                      ", \"ranks\": " + std::to_string(size) + "}";
   if (!s.calibration.empty()) {
     extra += ",\n  \"calibration\": {";
     for (size_t m = 0; m < s.calibration.size(); ++m) {
       const auto& cr = s.calibration[m];
-      extra += std::string(m ? ", " : "") + common::JsonString(c.methods[m].name) + ": {\"hours\": " +
-               common::FormatDouble(cr.hours) + ", \"runs\": " + std::to_string(cr.runs) + ", \"false_alarms_per_hour\": " +
-               common::FormatDouble(cr.options.false_alarms_per_hour) + ", \"margin\": " +
-               common::FormatDouble(cr.options.margin) + ", \"channels\": [";
+      extra += std::string(m ? ", " : "") + common::JsonString(c.methods[m].name) +
+               ": {\"hours\": " + common::FormatDouble(cr.hours) + ", \"runs\": " + std::to_string(cr.runs) +
+               ", \"false_alarms_per_hour\": " + common::FormatDouble(cr.options.false_alarms_per_hour) +
+               ", \"margin\": " + common::FormatDouble(cr.options.margin) + ", \"channels\": [";
       for (size_t k = 0; k < cr.channels.size(); ++k) {
         const auto& ch = cr.channels[k];
-        extra += std::string(k ? ", " : "") + "{\"channel\": " + common::JsonString(ch.channel) + ", \"threshold\": " +
-                 common::FormatDouble(ch.threshold) + ", \"level\": " + common::FormatDouble(ch.level) + ", \"method\": " +
-                 common::JsonString(ch.method) + ", \"expected_per_hour\": " + common::FormatDouble(ch.expected_per_hour) + "}";
+        extra += std::string(k ? ", " : "") + "{\"channel\": " + common::JsonString(ch.channel) +
+                 ", \"threshold\": " + common::FormatDouble(ch.threshold) +
+                 ", \"level\": " + common::FormatDouble(ch.level) + ", \"method\": " + common::JsonString(ch.method) +
+                 ", \"expected_per_hour\": " + common::FormatDouble(ch.expected_per_hour) + "}";
       }
       extra += "]}";
     }
@@ -257,9 +264,10 @@ int DoCampaign(const CampaignArgs& a) {
   for (const auto& [k, v] : rep.status_counts) status += (status.empty() ? "" : ", ") + k + " " + std::to_string(v);
   std::printf("campaign %s: %ld runs (%s); %ld flown now in %.1f s wall (%.1f runs/s)\n", c.name.c_str(), rep.runs,
               status.c_str(), s.done - s.resumed, s.wall_s, s.wall_s > 0 ? (s.done - s.resumed) / s.wall_s : 0.0);
-  std::printf("outputs in %s/: runs.csv, tables.md, tables.csv, detection_probability.csv, false_alarm_rate.csv, roc.csv, "
-              "detection_times.csv, summary.json, campaign.resolved.yaml%s%s\n",
-              a.out.c_str(), plots.empty() ? "" : ", PNG plots", h5.empty() ? "" : (", " + h5).c_str());
+  std::printf(
+      "outputs in %s/: runs.csv, tables.md, tables.csv, detection_probability.csv, false_alarm_rate.csv, roc.csv, "
+      "detection_times.csv, summary.json, campaign.resolved.yaml%s%s\n",
+      a.out.c_str(), plots.empty() ? "" : ", PNG plots", h5.empty() ? "" : (", " + h5).c_str());
   return 0;
 }
 
@@ -273,9 +281,11 @@ void RegisterCampaign(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", a->out, "Output directory (refused if not empty, unless --resume)")->required();
   cmd->add_option("--jobs", a->jobs, "Worker threads per process")->check(CLI::Range(1, 256));
   cmd->add_flag("--resume", a->resume, "Finish an interrupted campaign in --out (nothing lost, nothing flown twice)");
-  cmd->add_option("--replay", a->replay, "Fly run RUN again with full logs and plots into --out")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--replay", a->replay, "Fly run RUN again with full logs and plots into --out")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--from", a->from, "With --replay: the campaign's directory (its calibrated thresholds)");
-  cmd->add_option("--export-training", a->training, "Write labelled time series per run and training.h5 into this directory");
+  cmd->add_option("--export-training", a->training,
+                  "Write labelled time series per run and training.h5 into this directory");
   cmd->add_flag("--no-plots", a->no_plots, "Do not draw PNG plots");
   cmd->add_flag("--quiet", a->quiet, "No progress output");
   cmd->add_option("--stop-after", a->stop_after, "Stop after flying this many runs (tests of --resume)")

@@ -8,21 +8,21 @@
 #include <optional>
 #include <sstream>
 
+#include "campaign/replay.h"
 #include "common/file.h"
 #include "common/format.h"
+#include "common/yaml.h"
 #include "fdi/calibrate.h"
 #include "fdi/errors.h"
-#include "logs/log_table.h"
 #include "fdi/io/model_io.h"
 #include "fdi/io/threshold_io.h"
+#include "logs/log_table.h"
 #include "sim/errors.h"
 #include "sim/fdi_config.h"
 #include "sim/fdi_outcome.h"
-#include "campaign/replay.h"
 #include "sim/log.h"
 #include "sim/scenario.h"
 #include "sim/summary.h"
-#include "common/yaml.h"
 #include "tools/cli_util.h"
 #include "tools/commands.h"
 #include "tools/fdi_plots.h"
@@ -72,7 +72,8 @@ int DoFdi(const FdiArgs& a) {
   bool explicit_detector = false;
   const fdi::MonitorConfig config = ConfigOf(a.config, a.thresholds, bank, dt, &explicit_detector);
   if (config.thresholds.empty())
-    throw sim::UsageError("no thresholds: pass --thresholds THR.yaml (from helisim calibrate) or give thresholds in --config");
+    throw sim::UsageError(
+        "no thresholds: pass --thresholds THR.yaml (from helisim calibrate) or give thresholds in --config");
   campaign::LogFdiOptions opt;
   if (!a.inject.empty()) {
     const logs::RowRange rows = log.SelectTime(from, to);
@@ -102,10 +103,11 @@ int DoFdi(const FdiArgs& a) {
   auto num = [](double v) { return std::isfinite(v) ? common::FormatDouble(v) : std::string("null"); };
   o << "{\n  \"format_version\": 1,\n  \"helisim_version\": " << common::JsonString(HELISIM_VERSION) << ",\n"
     << "  \"bank\": " << common::JsonString(a.bank) << ",\n  \"log\": " << common::JsonString(a.log) << ",\n"
-    << "  \"thresholds\": " << common::JsonString(a.thresholds) << ",\n  \"config\": " << common::JsonString(a.config) << ",\n"
+    << "  \"thresholds\": " << common::JsonString(a.thresholds) << ",\n  \"config\": " << common::JsonString(a.config)
+    << ",\n"
     << "  \"inject\": " << common::JsonString(a.inject) << ",\n  \"seed\": " << a.seed << ",\n"
-    << "  \"samples\": " << r.samples << ",\n  \"t_first_s\": " << num(r.t_first) << ",\n  \"t_last_s\": " << num(r.t_last)
-    << ",\n  \"dt_s\": " << num(r.dt) << ",\n"
+    << "  \"samples\": " << r.samples << ",\n  \"t_first_s\": " << num(r.t_first)
+    << ",\n  \"t_last_s\": " << num(r.t_last) << ",\n  \"dt_s\": " << num(r.dt) << ",\n"
     << "  \"structure\": " << common::JsonString(fdi::BankStructureName(config.structure)) << ",\n"
     << "  \"detector\": " << common::JsonString(fdi::DetectorTypeName(config.detector.type)) << ",\n"
     << "  \"envelope_source\": " << common::JsonString(r.envelope_source) << ",\n"
@@ -140,8 +142,8 @@ int DoCalibrate(const CalibrateArgs& a) {
   for (size_t i = 1; i < logs.size(); ++i) {
     const double d = LogDt(logs[i], from, to);
     if (std::abs(d - dt) > 1e-6 * dt)
-      throw fdi::InputError(a.logs[i] + ": sample period " + common::FormatDouble(d) + " s differs from " + a.logs[0] + " (" +
-                            common::FormatDouble(dt) + " s)");
+      throw fdi::InputError(a.logs[i] + ": sample period " + common::FormatDouble(d) + " s differs from " + a.logs[0] +
+                            " (" + common::FormatDouble(dt) + " s)");
   }
   bool explicit_detector = false;
   fdi::MonitorConfig config = ConfigOf(a.config, "", bank, dt, &explicit_detector);
@@ -168,30 +170,34 @@ int DoCalibrate(const CalibrateArgs& a) {
     // then calibrate the statistic itself
     config.thresholds.clear();
     for (const auto& ch : report.channels)
-      config.thresholds.push_back({ch.channel, std::numeric_limits<double>::max(), ch.mean, ch.stddev > 0 ? ch.stddev : 1.0, std::nullopt});
+      config.thresholds.push_back(
+          {ch.channel, std::numeric_limits<double>::max(), ch.mean, ch.stddev > 0 ? ch.stddev : 1.0, std::nullopt});
     fdi::ThresholdCalibrator second(channels, dt);
     pass(&second);
     report = second.Calibrate(co);
   }
   fdi::WriteThresholdFile(a.out, report, config);
 
-  std::printf("helisim calibrate: %s on %zu log(s), %.4g h (%.1f s) of data after the warm-up; %s detector (persistence %d)\n",
-              a.bank.c_str(), logs.size(), report.hours, report.hours * 3600.0,
-              fdi::DetectorTypeName(config.detector.type).c_str(), config.detector.persistence);
+  std::printf(
+      "helisim calibrate: %s on %zu log(s), %.4g h (%.1f s) of data after the warm-up; %s detector (persistence %d)\n",
+      a.bank.c_str(), logs.size(), report.hours, report.hours * 3600.0,
+      fdi::DetectorTypeName(config.detector.type).c_str(), config.detector.persistence);
   std::printf("target %g false alarms per hour, margin %g (threshold = margin x level)\n", a.rate, a.margin);
-  std::printf("  %-10s %12s %12s %9s %12s %10s %12s\n", "channel", "threshold", "level", "method", "max seen", "crossings",
-              "est. per h");
+  std::printf("  %-10s %12s %12s %9s %12s %10s %12s\n", "channel", "threshold", "level", "method", "max seen",
+              "crossings", "est. per h");
   for (const auto& c : report.channels)
-    std::printf("  %-10s %12.5g %12.5g %9s %12.5g %10ld %12.3g\n", c.channel.c_str(), c.threshold, c.level, c.method.c_str(),
-                c.max_statistic, c.crossings_at_threshold, c.expected_per_hour);
+    std::printf("  %-10s %12.5g %12.5g %9s %12.5g %10ld %12.3g\n", c.channel.c_str(), c.threshold, c.level,
+                c.method.c_str(), c.max_statistic, c.crossings_at_threshold, c.expected_per_hour);
   if (a.rate * report.hours < co.min_tail_events)
-    std::printf("note: %g alarms per hour over %.4g h is fewer than %g crossings: the levels are extrapolated from the "
-                "exponential tail of the largest peaks (method 'tail'); more fault-free data makes them empirical\n",
-                a.rate, report.hours, co.min_tail_events);
+    std::printf(
+        "note: %g alarms per hour over %.4g h is fewer than %g crossings: the levels are extrapolated from the "
+        "exponential tail of the largest peaks (method 'tail'); more fault-free data makes them empirical\n",
+        a.rate, report.hours, co.min_tail_events);
   if (a.rate * report.hours < 1.0)
-    std::printf("note: %g alarms per hour over %.4g h allows less than one crossing in the data: every level is at "
-                "least the largest value seen\n",
-                a.rate, report.hours);
+    std::printf(
+        "note: %g alarms per hour over %.4g h allows less than one crossing in the data: every level is at "
+        "least the largest value seen\n",
+        a.rate, report.hours);
   std::printf("wrote %s\n", a.out.c_str());
   return 0;
 }
@@ -210,13 +216,15 @@ void RegisterFdi(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   c->add_option("--out", a->out, "output directory (refused if not empty, unless --force)")->required();
   c->add_option("--thresholds", a->thresholds, "thresholds file from helisim calibrate")->check(CLI::ExistingFile);
-  c->add_option("--inject", a->inject, "faults file (a YAML mapping with faults: in the scenario format) to reproduce in the log")
+  c->add_option("--inject", a->inject,
+                "faults file (a YAML mapping with faults: in the scenario format) to reproduce in the log")
       ->check(CLI::ExistingFile);
   c->add_option("--config", a->config,
                 "monitor configuration: the keys of a scenario's fdi: section except bank (structure, detector, "
                 "residuals, envelope, warmup, clear, thresholds)")
       ->check(CLI::ExistingFile);
-  c->add_option("--seed", a->seed, "seed of the injected noise and spike faults (default 1)")->check(CLI::NonNegativeNumber);
+  c->add_option("--seed", a->seed, "seed of the injected noise and spike faults (default 1)")
+      ->check(CLI::NonNegativeNumber);
   CLI::Option* f = c->add_option("--from", a->from, "first time used (s, the log's t)");
   CLI::Option* t = c->add_option("--to", a->to, "last time used (s)");
   c->add_flag("--no-plots", a->no_plots, "do not draw the PNG plots");

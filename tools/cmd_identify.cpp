@@ -15,12 +15,12 @@
 
 #include "common/file.h"
 #include "common/format.h"
-#include "fdi/errors.h"
 #include "fdi/arx.h"
+#include "fdi/errors.h"
 #include "fdi/identify.h"
+#include "fdi/io/model_io.h"
 #include "logs/errors.h"
 #include "logs/log_table.h"
-#include "fdi/io/model_io.h"
 #include "tools/commands.h"
 #include "tools/plot.h"
 
@@ -231,8 +231,8 @@ int RunIdentify(const IdentifyArgs& a) {
   for (const auto& l : logs) {
     if (std::abs(l.dt - dt) > 1e-3 * dt) {
       std::ostringstream os;
-      os << l.source.file << ": sample period " << l.dt << " s differs from " << logs.front().source.file << " ("
-         << dt << " s); hint: resample the logs to one rate";
+      os << l.source.file << ": sample period " << l.dt << " s differs from " << logs.front().source.file << " (" << dt
+         << " s); hint: resample the logs to one rate";
       throw InputError(os.str());
     }
   }
@@ -291,26 +291,25 @@ int RunIdentify(const IdentifyArgs& a) {
        << a.markov;
   else
     os << "helisim identify: OKID with " << (a.realization == "era" ? "ERA" : "ERA-DC") << ", p = " << a.markov;
-  os
-     << ", " << logs.size() << " experiment(s), " << samples << " samples, dt = " << dt << " s\n";
+  os << ", " << logs.size() << " experiment(s), " << samples << " samples, dt = " << dt << " s\n";
   for (const auto& s : sources) os << "  log " << s.file << ": t = " << s.from_s << " .. " << s.to_s << " s\n";
   for (std::size_t k = 0; k < bank.models.size(); ++k) {
     const auto& m = bank.models[k];
     const auto& d = details[k];
     if (arx) {
-      os << (a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model")) << ": ARX order " << a.markov
-         << " (state dimension " << m.order << "), dt = " << m.dt << " s\n";
+      os << (a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model")) << ": ARX order "
+         << a.markov << " (state dimension " << m.order << "), dt = " << m.dt << " s\n";
       continue;
     }
     os << (a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model")) << ": order " << m.order
        << (a.order == "auto" ? " (largest gap of the Hankel singular values)" : " (given)") << ", dt = " << m.dt
-       << " s, regression rank "
-       << d.observer_markov.regression_rank << " of " << d.observer_markov.regression_size << ", observer |eig| max "
-       << std::setprecision(4) << (m.A - m.K * m.C).eigenvalues().cwiseAbs().maxCoeff() << std::setprecision(6)
-       << "\n";
+       << " s, regression rank " << d.observer_markov.regression_rank << " of " << d.observer_markov.regression_size
+       << ", observer |eig| max " << std::setprecision(4) << (m.A - m.K * m.C).eigenvalues().cwiseAbs().maxCoeff()
+       << std::setprecision(6) << "\n";
     if (d.observer_from_riccati)
       os << "  note: the gain from the observer Markov parameters gave an unstable observer (spectral radius "
-         << d.observer_spectral_radius << "; typical of nearly noise-free data); K is a stabilizing Kalman predictor "
+         << d.observer_spectral_radius
+         << "; typical of nearly noise-free data); K is a stabilizing Kalman predictor "
             "gain of the identified (A, C) instead\n";
     os << "  Hankel singular values:";
     for (Eigen::Index i = 0; i < std::min<Eigen::Index>(m.hankel_singular_values.size(), m.order + 4); ++i)
@@ -327,7 +326,8 @@ int RunIdentify(const IdentifyArgs& a) {
     for (std::size_t i = 0; i < m->outputs.size(); ++i)
       if (!(m->fit[i].one_step_vaf >= 0.0)) poor += (poor.empty() ? "" : ", ") + m->outputs[i];  // NaN too
   if (!poor.empty())
-    std::cerr << "helisim identify: warning: one-step VAF below 0 (or undefined) on the identification data itself for " << poor
+    std::cerr << "helisim identify: warning: one-step VAF below 0 (or undefined) on the identification data itself for "
+              << poor
               << ": the model predicts worse than the mean. Too few samples per regressor, inputs that barely move, "
                  "or the wrong inputs; use more data, a smaller --markov, or check the inputs (the file is written).\n";
   os << "wrote " << (a.per_output ? "bank" : "model") << " " << a.out << "\n";
@@ -342,10 +342,12 @@ int RunIdentify(const IdentifyArgs& a) {
     plot::SavePng(f, hpath);
     os << "wrote " << hpath << "\n";
     for (const auto& m : bank.models) {
-      const std::string p = a.plots + "/identification_fit" + (a.per_output ? "_" + SafeName(m.outputs[0]) : "") + ".png";
-      fdi::Experiment e0{logs.front().data.u, a.per_output ? Eigen::MatrixXd(logs.front().data.y.row(
-                                                                   static_cast<Eigen::Index>(&m - &bank.models[0])))
-                                                           : logs.front().data.y};
+      const std::string p =
+          a.plots + "/identification_fit" + (a.per_output ? "_" + SafeName(m.outputs[0]) : "") + ".png";
+      fdi::Experiment e0{logs.front().data.u,
+                         a.per_output
+                             ? Eigen::MatrixXd(logs.front().data.y.row(static_cast<Eigen::Index>(&m - &bank.models[0])))
+                             : logs.front().data.y};
       const int n = decim[a.per_output ? static_cast<std::size_t>(&m - &bank.models[0]) : 0];
       Eigen::RowVectorXd t0(Decimated({logs.front().t, logs.front().t}, n).u);
       SavePredictionPlot(m, Decimated(e0, n), t0, "one-step prediction on " + logs.front().source.file, p);
@@ -367,7 +369,8 @@ int RunValidate(const ValidateArgs& a) {
   os << "  output                 one-step   10-step   50-step  (VAF %)   whiteness: inside +-1.96/sqrt(N)  "
         "Ljung-Box Q / chi2_95(L)\n";
   std::ostringstream js;
-  js << "{\n  \"model\": " << common::JsonString(a.model) << ",\n  \"log\": " << common::JsonString(a.log) << ",\n  \"outputs\": [";
+  js << "{\n  \"model\": " << common::JsonString(a.model) << ",\n  \"log\": " << common::JsonString(a.log)
+     << ",\n  \"outputs\": [";
   bool first_json = true;
   bool all_white = true;
   for (std::size_t k = 0; k < bank.models.size(); ++k) {
@@ -381,8 +384,8 @@ int RunValidate(const ValidateArgs& a) {
     }
     const int needed = fdi::FitWarmup(m, 50) + a.lags + 2;
     if (l.data.u.cols() < needed)
-      throw fdi::TooFewSamplesError(a.log + ": " + std::to_string(l.data.u.cols()) + " samples; validation needs at least " +
-                                    std::to_string(needed));
+      throw fdi::TooFewSamplesError(a.log + ": " + std::to_string(l.data.u.cols()) +
+                                    " samples; validation needs at least " + std::to_string(needed));
     const auto fit = fdi::ComputeFit(m, l.data.u, l.data.y);
     const Eigen::MatrixXd e = l.data.y - fdi::PredictOneStep(m, l.data.u, l.data.y);
     const Eigen::Index w = fdi::FitWarmup(m, 1);
@@ -390,29 +393,32 @@ int RunValidate(const ValidateArgs& a) {
       const Eigen::VectorXd ei = e.row(static_cast<Eigen::Index>(i)).tail(e.cols() - w).transpose();
       const fdi::WhitenessResult wr = fdi::ResidualWhiteness(ei, a.lags);
       all_white = all_white && wr.white;
-      os << "  " << std::left << std::setw(22) << m.outputs[i] << std::right << "  " << Pct(fit[i].one_step_vaf) << "   "
-         << Pct(fit[i].k10_vaf) << "   " << Pct(fit[i].k50_vaf) << "             " << std::fixed << std::setprecision(0)
-         << std::setw(3) << 100.0 * wr.fraction_inside << "% of " << wr.lags << " lags    " << std::setprecision(1)
-         << wr.ljung_box_q << " / " << wr.chi2_95 << (wr.white ? "  white" : "  NOT white") << "\n"
+      os << "  " << std::left << std::setw(22) << m.outputs[i] << std::right << "  " << Pct(fit[i].one_step_vaf)
+         << "   " << Pct(fit[i].k10_vaf) << "   " << Pct(fit[i].k50_vaf) << "             " << std::fixed
+         << std::setprecision(0) << std::setw(3) << 100.0 * wr.fraction_inside << "% of " << wr.lags << " lags    "
+         << std::setprecision(1) << wr.ljung_box_q << " / " << wr.chi2_95 << (wr.white ? "  white" : "  NOT white")
+         << "\n"
          << std::defaultfloat << std::setprecision(6);
       js << (first_json ? "\n" : ",\n") << "    {\"name\": " << common::JsonString(m.outputs[i]) << ", \"model\": " << k
          << ", \"one_step_vaf\": " << JsonNumber(fit[i].one_step_vaf) << ", \"k10_vaf\": " << JsonNumber(fit[i].k10_vaf)
          << ", \"k50_vaf\": " << JsonNumber(fit[i].k50_vaf) << ", \"whiteness\": {\"lags\": " << wr.lags
          << ", \"samples\": " << wr.samples << ", \"bound\": " << JsonNumber(wr.bound)
-         << ", \"fraction_inside\": " << JsonNumber(wr.fraction_inside) << ", \"ljung_box_q\": "
-         << JsonNumber(wr.ljung_box_q) << ", \"chi2_95\": " << JsonNumber(wr.chi2_95)
+         << ", \"fraction_inside\": " << JsonNumber(wr.fraction_inside)
+         << ", \"ljung_box_q\": " << JsonNumber(wr.ljung_box_q) << ", \"chi2_95\": " << JsonNumber(wr.chi2_95)
          << ", \"white\": " << (wr.white ? "true" : "false") << "}}";
       first_json = false;
     }
     if (!a.plots.empty()) {
       EnsureDir(a.plots);
-      const std::string p = a.plots + "/validation" + (bank.models.size() > 1 ? "_" + SafeName(m.outputs[0]) : "") + ".png";
+      const std::string p =
+          a.plots + "/validation" + (bank.models.size() > 1 ? "_" + SafeName(m.outputs[0]) : "") + ".png";
       SavePredictionPlot(m, l.data, l.t, "one-step prediction on " + a.log, p);
       os << "wrote " << p << "\n";
     }
   }
   js << "\n  ],\n  \"all_white\": " << (all_white ? "true" : "false") << "\n}\n";
-  os << "VAF = 100 (1 - var(y - y^) / var(y)); the first p + k samples of each horizon are skipped (observer start-up).\n";
+  os << "VAF = 100 (1 - var(y - y^) / var(y)); the first p + k samples of each horizon are skipped (observer "
+        "start-up).\n";
   if (!a.json.empty()) {
     if (a.json == "-") {
       os << js.str();
@@ -430,8 +436,8 @@ int RunValidate(const ValidateArgs& a) {
 
 void RegisterIdentify(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<IdentifyArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "identify", "Identify a linear model and its observer (OKID + ERA) from one or more CSV logs");
+  CLI::App* cmd =
+      app.add_subcommand("identify", "Identify a linear model and its observer (OKID + ERA) from one or more CSV logs");
   cmd->add_option("logs", args->logs, "CSV logs with a header and a uniform time column t; each is one experiment")
       ->required();
   cmd->add_option("--inputs", args->inputs, "comma-separated input columns")->required();
@@ -441,8 +447,9 @@ void RegisterIdentify(CLI::App& app, int& exit_code) {
   CLI::Option* f = cmd->add_option("--from", args->from, "first time used from each log (s)");
   CLI::Option* t = cmd->add_option("--to", args->to, "last time used from each log (s)");
   cmd->add_flag("--per-output", args->per_output, "write a bank: one model per output, driven by all inputs");
-  cmd->add_option("--method", args->method,
-                  "okid (default) or arx: the ARX baseline of the seed paper's Table 5 (least squares, no realization)");
+  cmd->add_option(
+      "--method", args->method,
+      "okid (default) or arx: the ARX baseline of the seed paper's Table 5 (least squares, no realization)");
   cmd->add_option("--decimate", args->decimate,
                   "keep every N-th row: N for all outputs, or name:N,... per output with --per-output (e.g. "
                   "gps_x:10,mag_x:2 for sensors slower than the log; the model's dt becomes N dt)");

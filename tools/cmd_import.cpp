@@ -13,6 +13,7 @@
 #include <optional>
 #include <sstream>
 
+#include "common/errors.h"
 #include "fdi/errors.h"
 #include "logs/log_import.h"
 #include "logs/ulog.h"
@@ -96,8 +97,10 @@ int RunList(const ImportArgs& a, const std::vector<logs::LogMap>& maps) {
     const std::uint64_t lo = t.zero_stamped ? t.min_stamped_us : t.min_us;
     const double span = stamped ? static_cast<double>(t.max_us - lo) * 1e-6 : 0.0;
     os << "  " << t.sub.topic << " [" << int(t.sub.multi_id) << "]  " << t.count << " msgs  ";
-    if (stamped > 1 && span > 0) os << Fixed(static_cast<double>(stamped - 1) / span, 1) << " Hz";
-    else os << "- Hz";
+    if (stamped > 1 && span > 0)
+      os << Fixed(static_cast<double>(stamped - 1) / span, 1) << " Hz";
+    else
+      os << "- Hz";
     if (stamped > 0)
       os << "  " << Fixed((static_cast<double>(lo) - t0) * 1e-6, 3) << " .. "
          << Fixed((static_cast<double>(t.max_us) - t0) * 1e-6, 3) << " s";
@@ -122,9 +125,11 @@ int RunList(const ImportArgs& a, const std::vector<logs::LogMap>& maps) {
     }
     constexpr std::size_t kTextShown = 50;
     os << "logged text: " << c.texts.size() << " messages"
-       << (c.texts.size() > kTextShown ? " (the first " + std::to_string(kTextShown) + " shown)" : std::string()) << "\n";
+       << (c.texts.size() > kTextShown ? " (the first " + std::to_string(kTextShown) + " shown)" : std::string())
+       << "\n";
     for (std::size_t i = 0; i < c.texts.size() && i < kTextShown; ++i)
-      os << "  [" << Fixed((static_cast<double>(c.texts[i].timestamp_us) - t0) * 1e-6, 3) << " s] " << c.texts[i].text << "\n";
+      os << "  [" << Fixed((static_cast<double>(c.texts[i].timestamp_us) - t0) * 1e-6, 3) << " s] " << c.texts[i].text
+         << "\n";
     os << "dropouts: " << c.summary.dropouts << " (" << c.summary.dropout_ms << " ms in total)\n";
   }
   PrintSkipped(os, c.summary, csv);
@@ -132,7 +137,7 @@ int RunList(const ImportArgs& a, const std::vector<logs::LogMap>& maps) {
   try {
     m = &logs::SelectMap(maps, c, csv);
     os << "map: " << m->name << " (" << m->origin << ")\n";
-  } catch (const fdi::InputError& e) {
+  } catch (const common::InputError& e) {
     os << "map: none fits (" << e.what() << ")\n";
   }
   if (m) {
@@ -145,8 +150,10 @@ int RunList(const ImportArgs& a, const std::vector<logs::LogMap>& maps) {
 
 int RunImport(const ImportArgs& a) {
   std::vector<logs::LogMap> maps;
-  if (!a.map.empty()) maps.push_back(logs::ReadLogMap(a.map));
-  else maps = logs::ReadLogMapDir(MapsDir(a));
+  if (!a.map.empty())
+    maps.push_back(logs::ReadLogMap(a.map));
+  else
+    maps = logs::ReadLogMapDir(MapsDir(a));
   if (a.list) return RunList(a, maps);
   if (a.out.empty()) throw fdi::OptionError("import: --out CSV is required (or --list)");
   const bool csv = fs::is_directory(a.log);
@@ -168,8 +175,8 @@ int RunImport(const ImportArgs& a) {
   const auto& tl = r.Column("t_log");
   os << "helisim import: " << a.log << " -> " << a.out << "\n";
   os << "  map " << m.name << " (" << m.origin << ")\n";
-  os << "  " << r.rows() << " rows at " << r.rate_hz << " Hz, t_log " << Fixed(tl.front(), 3) << " .. " << Fixed(tl.back(), 3)
-     << " s, " << r.names.size() << " columns\n";
+  os << "  " << r.rows() << " rows at " << r.rate_hz << " Hz, t_log " << Fixed(tl.front(), 3) << " .. "
+     << Fixed(tl.back(), 3) << " s, " << r.names.size() << " columns\n";
   for (const auto& n : r.notes) os << "  " << n << "\n";
   os << "  airborne segments (t_log, " << r.airborne_method << "): " << Segments(r.airborne) << "\n";
   os << "  skipped regions while reading: " << c.summary.skipped.size() << "\n";
@@ -183,15 +190,20 @@ int RunImport(const ImportArgs& a) {
 void RegisterImport(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<ImportArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "import", "Convert a PX4 ULog (or a folder of per-topic CSV files, ALFA) to a helisim CSV log on a uniform, causal grid");
+      "import",
+      "Convert a PX4 ULog (or a folder of per-topic CSV files, ALFA) to a helisim CSV log on a uniform, causal grid");
   cmd->add_option("log", args->log, "ULog file, or a folder of per-topic CSV files")->required();
   cmd->add_option("--out", args->out, "CSV file to write");
   cmd->add_option("--map", args->map, "map YAML (default: pick one of the shipped maps that fits the log)");
-  cmd->add_option("--maps-dir", args->maps_dir, "folder of maps to pick from (default: $HELISIM_MAPS_DIR, else scenarios/maps of the source tree)");
-  CLI::Option* r = cmd->add_option("--rate", args->rate, "grid rate (Hz); default: mean rate of the map's IMU topic, rounded down");
+  cmd->add_option("--maps-dir", args->maps_dir,
+                  "folder of maps to pick from (default: $HELISIM_MAPS_DIR, else scenarios/maps of the source tree)");
+  CLI::Option* r =
+      cmd->add_option("--rate", args->rate, "grid rate (Hz); default: mean rate of the map's IMU topic, rounded down");
   CLI::Option* f = cmd->add_option("--from", args->from, "first grid time (s from the log start, t_log)");
   CLI::Option* t = cmd->add_option("--to", args->to, "last grid time (s from the log start, t_log)");
-  cmd->add_flag("--list", args->list, "list topics, fields, counts, rates, info, parameters, text, dropouts, skipped regions, airborne segments");
+  cmd->add_flag(
+      "--list", args->list,
+      "list topics, fields, counts, rates, info, parameters, text, dropouts, skipped regions, airborne segments");
   cmd->callback([args, r, f, t, &exit_code] {
     args->has_rate = r->count() > 0;
     args->has_from = f->count() > 0;

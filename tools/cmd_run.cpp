@@ -14,9 +14,9 @@
 #include "sim/run.h"
 #include "sim/scenario.h"
 #include "sim/summary.h"
-#include "tools/fdi_plots.h"
 #include "tools/cli_util.h"
 #include "tools/commands.h"
+#include "tools/fdi_plots.h"
 #include "tools/run_plots.h"
 
 namespace fs = std::filesystem;
@@ -75,9 +75,9 @@ int DoRun(const RunArgs& a) {
   std::vector<std::string> plots;
   if (!a.no_plots) plots = WriteRunPlots(sc, memory, a.out);
   if (!a.no_plots && r.fdi) {
-    const auto more = WriteFdiPlots(memory, fdi::ResidualChannels(sc.fdi.bank, sc.fdi.monitor), sc.fdi.monitor.thresholds,
-                                    r.faults, r.false_alarms,
-                                    a.out, " - " + sc.name + " (seed " + std::to_string(sc.seed) + ")");
+    const auto more =
+        WriteFdiPlots(memory, fdi::ResidualChannels(sc.fdi.bank, sc.fdi.monitor), sc.fdi.monitor.thresholds, r.faults,
+                      r.false_alarms, a.out, " - " + sc.name + " (seed " + std::to_string(sc.seed) + ")");
     plots.insert(plots.end(), more.begin(), more.end());
   }
 
@@ -88,7 +88,8 @@ int DoRun(const RunArgs& a) {
               r.integrator.steps, r.integrator.rhs_evals, r.integrator.restarts);
   if (!r.nav_stats.empty()) std::printf("navigation updates accepted/received: %s\n", r.nav_stats.c_str());
   if (r.fdi) PrintFdiReport(r.faults, r.false_alarms);
-  std::printf("outputs in %s/: scenario.resolved.yaml, summary.json, events.csv%s", a.out.c_str(), a.no_log ? "" : ", log.csv");
+  std::printf("outputs in %s/: scenario.resolved.yaml, summary.json, events.csv%s", a.out.c_str(),
+              a.no_log ? "" : ", log.csv");
   for (const auto& p : plots) std::printf(", %s", fs::path(p).filename().c_str());
   std::printf("\n");
   return r.status == sim::RunStatus::kInterrupted ? 130 : 0;
@@ -160,7 +161,8 @@ void RegisterRun(CLI::App& app, int& exit_code) {
   run->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   run->add_option("--out", args->out, "Output directory (refused if it exists and is not empty)")->required();
   run->add_option("--seed", args->seed, "Master seed (overrides the scenario's)")->check(CLI::NonNegativeNumber);
-  run->add_option("--duration", args->duration, "Seconds of flight (overrides the scenario's)")->check(CLI::PositiveNumber);
+  run->add_option("--duration", args->duration, "Seconds of flight (overrides the scenario's)")
+      ->check(CLI::PositiveNumber);
   run->add_flag("--no-log", args->no_log, "Do not write log.csv");
   run->add_flag("--no-plots", args->no_plots, "Do not draw the PNG plots");
   run->add_flag("--force", args->force, "Write into an existing non-empty output directory");

@@ -38,8 +38,8 @@ std::string StatColumn(const sim::MemoryLog& log, const std::string& ch) {
 std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vector<std::string>& channels,
                                        const std::vector<fdi::ChannelThreshold>& thresholds,
                                        const std::vector<sim::FaultOutcome>& faults,
-                                       const std::vector<sim::ChannelFalseAlarms>& false_alarms,
-                                       const std::string& dir, const std::string& tag) {
+                                       const std::vector<sim::ChannelFalseAlarms>& false_alarms, const std::string& dir,
+                                       const std::string& tag) {
   std::vector<std::string> paths;
   if (log.rows() == 0 || channels.empty()) return paths;
   const std::vector<double>& t = log.Column("t");
@@ -177,7 +177,8 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
   return paths;
 }
 
-void PrintFdiReport(const std::vector<sim::FaultOutcome>& faults, const std::vector<sim::ChannelFalseAlarms>& false_alarms) {
+void PrintFdiReport(const std::vector<sim::FaultOutcome>& faults,
+                    const std::vector<sim::ChannelFalseAlarms>& false_alarms) {
   for (const auto& f : faults) {
     if (f.detected)
       std::printf("fault %s on %s at %.2f s: detected after %.2f s%s\n", f.type.c_str(), f.channel.c_str(), f.onset_s,

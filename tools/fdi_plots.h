@@ -20,11 +20,12 @@ namespace helisim::tools {
 std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vector<std::string>& channels,
                                        const std::vector<fdi::ChannelThreshold>& thresholds,
                                        const std::vector<sim::FaultOutcome>& faults,
-                                       const std::vector<sim::ChannelFalseAlarms>& false_alarms,
-                                       const std::string& dir, const std::string& tag);
+                                       const std::vector<sim::ChannelFalseAlarms>& false_alarms, const std::string& dir,
+                                       const std::string& tag);
 
 /// Prints the outcomes to stdout: one line per fault (detected, by which channel, how fast) and the
 /// false alarms per channel.
-void PrintFdiReport(const std::vector<sim::FaultOutcome>& faults, const std::vector<sim::ChannelFalseAlarms>& false_alarms);
+void PrintFdiReport(const std::vector<sim::FaultOutcome>& faults,
+                    const std::vector<sim::ChannelFalseAlarms>& false_alarms);
 
 }  // namespace helisim::tools

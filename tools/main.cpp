@@ -1,10 +1,12 @@
 // helisim: the command line. Only here are exceptions turned into exit codes:
 //   0 success (a simulated crash is a result, not an error), 1 internal failure,
 //   2 bad input (scenario, log, model, options), 3 cannot write outputs, 130 interrupted.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 
+#include <CLI/CLI.hpp>
+
+#include "common/errors.h"
 #include "fdi/errors.h"
 #include "sim/errors.h"
 #include "tools/commands.h"
@@ -30,10 +32,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
-  } catch (const helisim::sim::ScenarioError& e) {
-    std::fprintf(stderr, "helisim: error: %s\n", e.what());
-    return 2;
-  } catch (const helisim::fdi::InputError& e) {
+  } catch (const helisim::common::InputError& e) {  // every reader's bad input (scenario, model, log, ...)
     std::fprintf(stderr, "helisim: error: %s\n", e.what());
     return 2;
   } catch (const helisim::sim::UsageError& e) {
@@ -45,7 +44,7 @@ int main(int argc, char** argv) {
   } catch (const helisim::sim::SetupError& e) {
     std::fprintf(stderr, "helisim: cannot set up the run: %s\n", e.what());
     return 2;
-  } catch (const helisim::sim::OutputError& e) {
+  } catch (const helisim::common::OutputError& e) {
     std::fprintf(stderr, "helisim: cannot write output: %s\n", e.what());
     return 3;
   } catch (const helisim::plot::PlotError& e) {

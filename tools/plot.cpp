@@ -29,8 +29,8 @@ namespace {
 // Okabe-Ito colour-blind-safe palette (BGR): blue, vermillion, bluish green, reddish purple,
 // orange, sky blue, black, grey.
 const cv::Scalar kPalette[] = {
-    {178, 114, 0}, {0, 94, 213}, {115, 158, 0}, {167, 121, 204},
-    {0, 159, 230}, {233, 180, 86}, {0, 0, 0},   {120, 120, 120},
+    {178, 114, 0}, {0, 94, 213},   {115, 158, 0}, {167, 121, 204},
+    {0, 159, 230}, {233, 180, 86}, {0, 0, 0},     {120, 120, 120},
 };
 constexpr int kPaletteSize = static_cast<int>(sizeof(kPalette) / sizeof(kPalette[0]));
 
@@ -77,14 +77,12 @@ cv::Size TextSize(const std::string& s, const Font& f, int* baseline = nullptr) 
   return sz;
 }
 
-void PutText(cv::Mat& img, const std::string& s, cv::Point org, const Font& f,
-             const cv::Scalar& c) {
+void PutText(cv::Mat& img, const std::string& s, cv::Point org, const Font& f, const cv::Scalar& c) {
   cv::putText(img, s, org, f.face, f.scale, c, f.thickness, cv::LINE_AA);
 }
 
 // text drawn on a translucent white box (labels over data)
-void PutTextBoxed(cv::Mat& img, const std::string& s, cv::Point org, const Font& f,
-                  const cv::Scalar& c) {
+void PutTextBoxed(cv::Mat& img, const std::string& s, cv::Point org, const Font& f, const cv::Scalar& c) {
   int base = 0;
   const cv::Size sz = TextSize(s, f, &base);
   cv::Rect box(org.x - 3, org.y - sz.height - 3, sz.width + 6, sz.height + base + 5);
@@ -191,8 +189,7 @@ Axis MakeLogAxis(double lo_dec, double hi_dec, int length_px) {
   const int every = std::max(1, static_cast<int>(std::ceil(24.0 * decades / std::max(length_px, 1))));
   for (int k = static_cast<int>(lo_dec); k <= static_cast<int>(hi_dec); ++k) {
     const bool labelled = ((k - static_cast<int>(lo_dec)) % every) == 0;
-    a.major.push_back({static_cast<double>(k), labelled ? "10" : "",
-                       labelled ? std::to_string(k) : ""});
+    a.major.push_back({static_cast<double>(k), labelled ? "10" : "", labelled ? std::to_string(k) : ""});
     if (decades <= 6 && k < static_cast<int>(hi_dec)) {
       for (int m = 2; m <= 9; ++m) a.minor.push_back(k + std::log10(static_cast<double>(m)));
     }
@@ -231,25 +228,22 @@ struct Range {
   bool Empty() const { return !(lo <= hi); }
 };
 
-bool UsablePoint(double x, double y, bool log_y) {
-  return std::isfinite(x) && std::isfinite(y) && (!log_y || y > 0.0);
-}
+bool UsablePoint(double x, double y, bool log_y) { return std::isfinite(x) && std::isfinite(y) && (!log_y || y > 0.0); }
 
 void Validate(const Figure& fig) {
   if (fig.width < 200 || fig.width > 20000) {
     throw PlotError("plot: figure width " + std::to_string(fig.width) + " outside [200, 20000]");
   }
   if (fig.panel_height < 120 || fig.panel_height > 10000) {
-    throw PlotError("plot: panel_height " + std::to_string(fig.panel_height) +
-                    " outside [120, 10000]");
+    throw PlotError("plot: panel_height " + std::to_string(fig.panel_height) + " outside [120, 10000]");
   }
   if (fig.panels.empty()) throw PlotError("plot: figure has no panels");
   if (fig.panels.size() > 64) throw PlotError("plot: more than 64 panels");
   for (const auto& p : fig.panels) {
     for (const auto& s : p.series) {
       if (s.x.size() != s.y.size()) {
-        throw PlotError("plot: series '" + s.label + "' has " + std::to_string(s.x.size()) +
-                        " x values and " + std::to_string(s.y.size()) + " y values");
+        throw PlotError("plot: series '" + s.label + "' has " + std::to_string(s.x.size()) + " x values and " +
+                        std::to_string(s.y.size()) + " y values");
       }
       if (s.color < -1) throw PlotError("plot: series '" + s.label + "' colour < -1");
     }
@@ -294,8 +288,7 @@ std::vector<Pt> CompressColumns(const std::vector<Pt>& in) {
 
 void DrawSolid(cv::Mat& img, const std::vector<Pt>& pts, const cv::Scalar& c, int thickness) {
   if (pts.size() == 1) {
-    cv::circle(img, Fixed(pts[0]), static_cast<int>(thickness * kSub / 2), c, cv::FILLED,
-               cv::LINE_AA, kShift);
+    cv::circle(img, Fixed(pts[0]), static_cast<int>(thickness * kSub / 2), c, cv::FILLED, cv::LINE_AA, kShift);
     return;
   }
   std::vector<cv::Point> q;
@@ -307,8 +300,8 @@ void DrawSolid(cv::Mat& img, const std::vector<Pt>& pts, const cv::Scalar& c, in
 }
 
 // dashes of `on` px separated by `off` px, continuous along the polyline
-void DrawDashed(cv::Mat& img, const std::vector<Pt>& pts, const cv::Scalar& c, int thickness,
-                double on = 9.0, double off = 6.0) {
+void DrawDashed(cv::Mat& img, const std::vector<Pt>& pts, const cv::Scalar& c, int thickness, double on = 9.0,
+                double off = 6.0) {
   if (pts.size() < 2) {
     DrawSolid(img, pts, c, thickness);
     return;
@@ -346,8 +339,7 @@ void DrawDashed(cv::Mat& img, const std::vector<Pt>& pts, const cv::Scalar& c, i
   if (drawing && run.size() >= 2) DrawSolid(img, run, c, thickness);
 }
 
-void DrawPolyline(cv::Mat& img, const std::vector<Pt>& pts, const cv::Scalar& c, int thickness,
-                  bool dashed) {
+void DrawPolyline(cv::Mat& img, const std::vector<Pt>& pts, const cv::Scalar& c, int thickness, bool dashed) {
   if (pts.empty()) return;
   if (dashed) {
     DrawDashed(img, pts, c, thickness);
@@ -471,8 +463,7 @@ void DrawMarkers(cv::Mat& img, cv::Mat& mask, const std::vector<Pt>& pts, const 
     if (seen.at<uint8_t>(cy, cx)) continue;
     seen.at<uint8_t>(cy, cx) = 1;
     cv::circle(img, Fixed(p), static_cast<int>(3.2 * kSub), c, cv::FILLED, cv::LINE_AA, kShift);
-    cv::circle(mask, Fixed(p), static_cast<int>(3.2 * kSub), cv::Scalar(255), cv::FILLED,
-               cv::LINE_8, kShift);
+    cv::circle(mask, Fixed(p), static_cast<int>(3.2 * kSub), cv::Scalar(255), cv::FILLED, cv::LINE_8, kShift);
   }
 }
 
@@ -556,8 +547,8 @@ void DrawLegend(cv::Mat& plot_img, const cv::Mat& mask, const std::vector<Legend
         cv::addWeighted(s, 1.0 - 2 * kShadeAlpha, fill, 2 * kShadeAlpha, 0.0, s);
       }
     } else if (e.style == Style::kMarkers) {
-      cv::circle(plot_img, Fixed(Pt(x0 + sample_w / 2.0, cy)), static_cast<int>(3.2 * kSub),
-                 e.colour, cv::FILLED, cv::LINE_AA, kShift);
+      cv::circle(plot_img, Fixed(Pt(x0 + sample_w / 2.0, cy)), static_cast<int>(3.2 * kSub), e.colour, cv::FILLED,
+                 cv::LINE_AA, kShift);
     } else {
       std::vector<Pt> seg = {Pt(x0, cy), Pt(x0 + sample_w, cy)};
       if (e.style == Style::kStep) {
@@ -633,8 +624,7 @@ void DrawPanel(cv::Mat& img, const Panel& p, const PanelGeometry& g, const Panel
     if (!std::isfinite(sh.x0) || !std::isfinite(sh.x1)) continue;
     const double a = std::clamp(m.X(std::min(sh.x0, sh.x1)), -1.0, plot.cols + 1.0);
     const double b = std::clamp(m.X(std::max(sh.x0, sh.x1)), -1.0, plot.cols + 1.0);
-    cv::Rect r(static_cast<int>(std::lround(a)), 0,
-               std::max(1, static_cast<int>(std::lround(b - a))), plot.rows);
+    cv::Rect r(static_cast<int>(std::lround(a)), 0, std::max(1, static_cast<int>(std::lround(b - a))), plot.rows);
     r &= cv::Rect(0, 0, plot.cols, plot.rows);
     if (r.area() <= 0) continue;
     cv::Mat s = plot(r);
@@ -644,24 +634,21 @@ void DrawPanel(cv::Mat& img, const Panel& p, const PanelGeometry& g, const Panel
   // grid
   for (const double v : m.y.minor) {
     const double y = m.Y(v);
-    cv::line(plot, Fixed(Pt(0, y)), Fixed(Pt(plot.cols - 1, y)), kGridMinor, 1, cv::LINE_AA,
-             kShift);
+    cv::line(plot, Fixed(Pt(0, y)), Fixed(Pt(plot.cols - 1, y)), kGridMinor, 1, cv::LINE_AA, kShift);
   }
   for (const auto& t : m.y.major) {
     const double y = m.Y(t.v);
-    cv::line(plot, Fixed(Pt(0, y)), Fixed(Pt(plot.cols - 1, y)), kGridMajor, 1, cv::LINE_AA,
-             kShift);
+    cv::line(plot, Fixed(Pt(0, y)), Fixed(Pt(plot.cols - 1, y)), kGridMajor, 1, cv::LINE_AA, kShift);
   }
   for (const auto& t : m.x.major) {
     const double x = m.X(t.v);
-    cv::line(plot, Fixed(Pt(x, 0)), Fixed(Pt(x, plot.rows - 1)), kGridMajor, 1, cv::LINE_AA,
-             kShift);
+    cv::line(plot, Fixed(Pt(x, 0)), Fixed(Pt(x, plot.rows - 1)), kGridMajor, 1, cv::LINE_AA, kShift);
   }
   if (pa.empty) {
     const std::string s = "no data";
     const cv::Size sz = TextSize(s, kLabelFont);
-    PutText(plot, s, cv::Point((plot.cols - sz.width) / 2, (plot.rows + sz.height) / 2),
-            kLabelFont, cv::Scalar(150, 150, 150));
+    PutText(plot, s, cv::Point((plot.cols - sz.width) / 2, (plot.rows + sz.height) / 2), kLabelFont,
+            cv::Scalar(150, 150, 150));
   }
 
   // data
@@ -740,8 +727,7 @@ void DrawPanel(cv::Mat& img, const Panel& p, const PanelGeometry& g, const Panel
   DrawLegend(plot, mask, legend);
 
   // frame, ticks and tick labels (outside the plot area)
-  cv::rectangle(img, cv::Rect(g.plot.x - 1, g.plot.y - 1, g.plot.width + 2, g.plot.height + 2),
-                kFrame, 1, cv::LINE_8);
+  cv::rectangle(img, cv::Rect(g.plot.x - 1, g.plot.y - 1, g.plot.width + 2, g.plot.height + 2), kFrame, 1, cv::LINE_8);
   const int label_h = TextSize("0", kTickFont).height;
   for (const auto& t : m.y.major) {
     const int y = g.plot.y + static_cast<int>(std::lround(m.Y(t.v)));
@@ -752,8 +738,7 @@ void DrawPanel(cv::Mat& img, const Panel& p, const PanelGeometry& g, const Panel
   }
   for (const double v : m.y.minor) {
     const int y = g.plot.y + static_cast<int>(std::lround(m.Y(v)));
-    cv::line(img, cv::Point(g.plot.x - 1 - kTickLen / 2, y), cv::Point(g.plot.x - 2, y), kFrame,
-             1);
+    cv::line(img, cv::Point(g.plot.x - 1 - kTickLen / 2, y), cv::Point(g.plot.x - 2, y), kFrame, 1);
   }
   for (const auto& t : m.x.major) {
     const int x = g.plot.x + static_cast<int>(std::lround(m.X(t.v)));
@@ -766,9 +751,7 @@ void DrawPanel(cv::Mat& img, const Panel& p, const PanelGeometry& g, const Panel
   // titles and axis labels
   if (!p.title.empty()) {
     const cv::Size sz = TextSize(p.title, kTitleFont);
-    PutText(img, p.title,
-            cv::Point(g.plot.x + (g.plot.width - sz.width) / 2, g.plot.y - 11), kTitleFont,
-            kText);
+    PutText(img, p.title, cv::Point(g.plot.x + (g.plot.width - sz.width) / 2, g.plot.y - 11), kTitleFont, kText);
   }
   if (!p.xlabel.empty()) {
     const cv::Size sz = TextSize(p.xlabel, kLabelFont);
@@ -806,14 +789,13 @@ std::vector<uint8_t> Render(const Figure& fig) {
   for (int i = 0; i < n; ++i) {
     PanelGeometry g;
     g.panel = cv::Rect(0, title_band + i * fig.panel_height, fig.width, fig.panel_height);
-    g.plot = cv::Rect(left, g.panel.y + top[i], std::max(20, fig.width - left - kRightMargin),
-                      plot_h[i]);
+    g.plot = cv::Rect(left, g.panel.y + top[i], std::max(20, fig.width - left - kRightMargin), plot_h[i]);
     DrawPanel(img, fig.panels[i], g, axes[i]);
   }
   if (!fig.title.empty()) {
     const cv::Size sz = TextSize(fig.title, kFigTitleFont);
-    PutText(img, fig.title, cv::Point((fig.width - sz.width) / 2, (title_band + sz.height) / 2 + 4),
-            kFigTitleFont, kText);
+    PutText(img, fig.title, cv::Point((fig.width - sz.width) / 2, (title_band + sz.height) / 2 + 4), kFigTitleFont,
+            kText);
   }
   std::vector<uint8_t> png;
   try {

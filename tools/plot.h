@@ -18,36 +18,36 @@ struct PlotError : std::runtime_error {
 enum class Style { kLine, kStep, kMarkers };
 
 struct Series {
-  std::string label;           ///< legend text; empty = not in the legend
-  std::vector<double> x, y;    ///< same length; NaN y values break the line
+  std::string label;         ///< legend text; empty = not in the legend
+  std::vector<double> x, y;  ///< same length; NaN y values break the line
   Style style = Style::kLine;
-  int color = -1;              ///< index into the built-in palette; -1 = next in order
+  int color = -1;  ///< index into the built-in palette; -1 = next in order
   bool dashed = false;
 };
 
-struct VLine {                 ///< vertical marker (an onset, a detection)
+struct VLine {  ///< vertical marker (an onset, a detection)
   double x;
   std::string label;
   int color = -1;
 };
 
-struct HLine {                 ///< horizontal line (a threshold)
+struct HLine {  ///< horizontal line (a threshold)
   double y;
   std::string label;
   int color = -1;
   bool dashed = true;
 };
 
-struct Shade {                 ///< shaded x-interval (a fault window)
+struct Shade {  ///< shaded x-interval (a fault window)
   double x0, x1;
   std::string label;
 };
 
 struct Panel {
   std::string title;
-  std::string xlabel;          ///< with unit, e.g. "t (s)"
-  std::string ylabel;          ///< with unit, e.g. "rate (rad/s)"
-  bool log_y = false;          ///< log10 axis; non-positive values are dropped
+  std::string xlabel;  ///< with unit, e.g. "t (s)"
+  std::string ylabel;  ///< with unit, e.g. "rate (rad/s)"
+  bool log_y = false;  ///< log10 axis; non-positive values are dropped
   std::vector<Series> series;
   std::vector<VLine> vlines;
   std::vector<HLine> hlines;
@@ -56,8 +56,8 @@ struct Panel {
 
 struct Figure {
   std::string title;
-  int width = 1400;            ///< pixels
-  int panel_height = 360;      ///< pixels per panel
+  int width = 1400;        ///< pixels
+  int panel_height = 360;  ///< pixels per panel
   std::vector<Panel> panels;
 };
 

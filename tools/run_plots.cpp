@@ -75,7 +75,8 @@ std::vector<std::string> WriteRunPlots(const sim::Scenario& sc, const sim::Memor
     w.title = "wind at the vehicle";
     w.xlabel = "t (s)";
     w.ylabel = "air velocity (m/s)";
-    w.series = {Line(log, "wind_x", "wind_x north"), Line(log, "wind_y", "wind_y east"), Line(log, "wind_z", "wind_z down")};
+    w.series = {Line(log, "wind_x", "wind_x north"), Line(log, "wind_y", "wind_y east"),
+                Line(log, "wind_z", "wind_z down")};
     f.panels = {h, v, w};
     paths.push_back(dir + "/velocities.png");
     plot::SavePng(f, paths.back());
@@ -179,16 +180,21 @@ std::vector<std::string> WriteRunPlots(const sim::Scenario& sc, const sim::Memor
                 "sensors_imu.png");
   sensor_figure("Magnetometer", {{"mag_x", ""}, {"mag_y", ""}, {"mag_z", ""}}, "sensors_mag.png");
   sensor_figure("DGPS antenna (local NED)",
-                {{"gps_x", "pos_x"}, {"gps_y", "pos_y"}, {"gps_z", "pos_z"}, {"gps_vx", "vel_x"}, {"gps_vy", "vel_y"},
+                {{"gps_x", "pos_x"},
+                 {"gps_y", "pos_y"},
+                 {"gps_z", "pos_z"},
+                 {"gps_vx", "vel_x"},
+                 {"gps_vy", "vel_y"},
                  {"gps_vz", "vel_z"}},
                 "sensors_gps.png");
-  sensor_figure("Sonar, rotor speed, barometric altitude",
-                {{"sonar", ""}, {"rpm", "omega_rotor"}, {"baro_alt", ""}}, "sensors_other.png");
+  sensor_figure("Sonar, rotor speed, barometric altitude", {{"sonar", ""}, {"rpm", "omega_rotor"}, {"baro_alt", ""}},
+                "sensors_other.png");
   {
     plot::Figure f;
     f.title = "Navigation estimate against the truth" + tag;
-    const std::pair<const char*, const char*> pairs[] = {{"roll", "est_roll"}, {"pitch", "est_pitch"}, {"yaw", "est_yaw"},
-                                                         {"pos_x", "est_pos_x"}, {"pos_y", "est_pos_y"}, {"pos_z", "est_pos_z"}};
+    const std::pair<const char*, const char*> pairs[] = {{"roll", "est_roll"},   {"pitch", "est_pitch"},
+                                                         {"yaw", "est_yaw"},     {"pos_x", "est_pos_x"},
+                                                         {"pos_y", "est_pos_y"}, {"pos_z", "est_pos_z"}};
     for (const auto& [truth, est] : pairs) {
       plot::Panel p;
       p.title = std::string(est) + " - " + truth;

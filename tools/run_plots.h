@@ -12,6 +12,7 @@
 namespace helisim::tools {
 
 /// Writes inputs.png, velocities.png, attitude.png, position.png into `dir`; returns their paths.
-std::vector<std::string> WriteRunPlots(const sim::Scenario& scenario, const sim::MemoryLog& log, const std::string& dir);
+std::vector<std::string> WriteRunPlots(const sim::Scenario& scenario, const sim::MemoryLog& log,
+                                       const std::string& dir);
 
 }  // namespace helisim::tools

@@ -1,7 +1,4 @@
 #include "fdi/io/model_io.h"
-#include "common/strict_yaml.h"
-
-#include <yaml-cpp/yaml.h>
 
 #include <charconv>
 #include <cmath>
@@ -11,6 +8,9 @@
 #include <sstream>
 #include <system_error>
 
+#include <yaml-cpp/yaml.h>
+
+#include "common/strict_yaml.h"
 #include "fdi/errors.h"
 
 namespace helisim::fdi {
@@ -57,11 +57,12 @@ void EmitModel(YAML::Emitter& out, const StateSpaceModel& m) {
     EmitMatrix(out, *M);
   }
   out << YAML::Key << "observer" << YAML::Value << YAML::DoubleQuoted << m.observer;
-  const std::pair<const char*, const Eigen::VectorXd*> vecs[] = {
-      {"input_offset", &m.input_offset},     {"output_offset", &m.output_offset},
-      {"input_scale", &m.input_scale},       {"output_scale", &m.output_scale},
-      {"output_max_deviation", &m.output_max_deviation},
-      {"hankel_singular_values", &m.hankel_singular_values}};
+  const std::pair<const char*, const Eigen::VectorXd*> vecs[] = {{"input_offset", &m.input_offset},
+                                                                 {"output_offset", &m.output_offset},
+                                                                 {"input_scale", &m.input_scale},
+                                                                 {"output_scale", &m.output_scale},
+                                                                 {"output_max_deviation", &m.output_max_deviation},
+                                                                 {"hankel_singular_values", &m.hankel_singular_values}};
   for (const auto& [name, v] : vecs) {
     out << YAML::Key << name << YAML::Value;
     EmitVector(out, *v);
@@ -135,9 +136,26 @@ class Reader : public common::StrictYamlReader<ModelFileError> {
 
   StateSpaceModel Model(const YAML::Node& node, const std::string& path) const {
     CheckKeys(node, path,
-              {"format_version", "dt", "inputs", "outputs", "order", "markov_parameters", "A", "B", "C", "D", "K",
-               "observer", "input_offset", "output_offset", "input_scale", "output_scale", "output_max_deviation",
-               "hankel_singular_values", "fit", "source"},
+              {"format_version",
+               "dt",
+               "inputs",
+               "outputs",
+               "order",
+               "markov_parameters",
+               "A",
+               "B",
+               "C",
+               "D",
+               "K",
+               "observer",
+               "input_offset",
+               "output_offset",
+               "input_scale",
+               "output_scale",
+               "output_max_deviation",
+               "hankel_singular_values",
+               "fit",
+               "source"},
               {"method", "innovation_covariance"});
     StateSpaceModel m;
     auto at = [&](const char* k) { return Join(path, k); };
@@ -180,7 +198,8 @@ class Reader : public common::StrictYamlReader<ModelFileError> {
       const bool kalman_error = m.method.rfind("kalman_error_", 0) == 0 && m.method.size() > 13 &&
                                 m.method.find_first_not_of("0123456789", 13) == std::string::npos;
       if (m.method != "okid" && m.method != "arx" && m.method != "kalman" && !kalman_error)
-        Fail(node["method"], at("method"), "'" + m.method + "' is not one of okid, arx, kalman, kalman_error_<percent>");
+        Fail(node["method"], at("method"),
+             "'" + m.method + "' is not one of okid, arx, kalman, kalman_error_<percent>");
     }
     if (node["innovation_covariance"]) {
       const YAML::Node ic = node["innovation_covariance"];
@@ -190,14 +209,14 @@ class Reader : public common::StrictYamlReader<ModelFileError> {
         for (Eigen::Index i = 0; i < no; ++i)
           if (!(m.innovation_covariance(i, i) >= 0.0) || !std::isfinite(m.innovation_covariance(i, i)))
             Fail(ic, at("innovation_covariance"), "diagonal entries must be finite and >= 0");
-        if (!m.innovation_covariance.allFinite())
-          Fail(ic, at("innovation_covariance"), "entries must be finite");
+        if (!m.innovation_covariance.allFinite()) Fail(ic, at("innovation_covariance"), "entries must be finite");
       }
     }
     const YAML::Node fit = node["fit"];
     if (!fit.IsSequence()) Fail(fit, at("fit"), "expected a list");
     if (fit.size() != 0 && static_cast<Eigen::Index>(fit.size()) != no)
-      Fail(fit, at("fit"), std::to_string(fit.size()) + " entries, expected one per output (" + std::to_string(no) + ")");
+      Fail(fit, at("fit"),
+           std::to_string(fit.size()) + " entries, expected one per output (" + std::to_string(no) + ")");
     for (std::size_t i = 0; i < fit.size(); ++i) {
       const std::string fp = at("fit") + "[" + std::to_string(i) + "]";
       CheckKeys(fit[i], fp, {"output", "one_step_vaf", "k10_vaf", "k50_vaf"});
@@ -264,7 +283,8 @@ Bank BankFromYaml(const std::string& text, const std::string& origin) {
     r.Fail(root["format_version"], "format_version", "version " + std::to_string(b.format_version) + " not supported");
   const YAML::Node models = root["models"];
   if (!models.IsSequence() || models.size() == 0) r.Fail(models, "models", "expected a non-empty list of models");
-  for (std::size_t i = 0; i < models.size(); ++i) b.models.push_back(r.Model(models[i], "models[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < models.size(); ++i)
+    b.models.push_back(r.Model(models[i], "models[" + std::to_string(i) + "]"));
   return b;
 }
 

@@ -1,12 +1,12 @@
 #include "fdi/io/threshold_io.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <set>
 
-#include "fdi/io/model_io.h"
+#include <yaml-cpp/yaml.h>
+
 #include "common/strict_yaml.h"
+#include "fdi/io/model_io.h"
 
 namespace helisim::fdi {
 namespace {
@@ -28,7 +28,8 @@ std::string ThresholdsToYaml(const CalibrationReport& report, const MonitorConfi
   out << YAML::Key << "cusum_drift" << YAML::Value << common::FormatDouble(config.detector.cusum_drift);
   out << YAML::Key << "glr_window" << YAML::Value << config.detector.glr_window;
   out << YAML::EndMap;
-  out << YAML::Key << "false_alarms_per_hour" << YAML::Value << common::FormatDouble(report.options.false_alarms_per_hour);
+  out << YAML::Key << "false_alarms_per_hour" << YAML::Value
+      << common::FormatDouble(report.options.false_alarms_per_hour);
   out << YAML::Key << "margin" << YAML::Value << common::FormatDouble(report.options.margin);
   out << YAML::Key << "min_tail_events" << YAML::Value << common::FormatDouble(report.options.min_tail_events);
   out << YAML::Key << "hours" << YAML::Value << common::FormatDouble(report.hours);
@@ -65,10 +66,10 @@ void WriteThresholdFile(const std::string& path, const CalibrationReport& report
 ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& origin) {
   YAML::Node root = common::ParseStrictYaml<ThresholdFileError>(text, origin);
   Reader r(origin);
-  r.CheckKeys(root, "",
-              {"format_version", "structure", "detector", "false_alarms_per_hour", "margin", "hours", "runs",
-               "channels"},
-              {"min_tail_events"});
+  r.CheckKeys(
+      root, "",
+      {"format_version", "structure", "detector", "false_alarms_per_hour", "margin", "hours", "runs", "channels"},
+      {"min_tail_events"});
   ThresholdFile f;
   const long version = r.Long(root["format_version"], "format_version");
   if (version != kThresholdFormatVersion)
@@ -90,21 +91,23 @@ ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& ori
   const long pers = r.Long(det["persistence"], "detector.persistence");
   if (pers < 1 || pers > 1000000) r.Fail(det["persistence"], "detector.persistence", "must be >= 1");
   f.detector.persistence = static_cast<int>(pers);
-  f.detector.cusum_drift = r.Checked(det["cusum_drift"], "detector.cusum_drift",
-                                     [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
+  f.detector.cusum_drift = r.Checked(
+      det["cusum_drift"], "detector.cusum_drift", [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
   const long win = r.Long(det["glr_window"], "detector.glr_window");
   if (win < 1 || win > 1000000) r.Fail(det["glr_window"], "detector.glr_window", "must be >= 1");
   f.detector.glr_window = static_cast<int>(win);
 
   CalibrationReport& rep = f.report;
-  rep.options.false_alarms_per_hour = r.Checked(root["false_alarms_per_hour"], "false_alarms_per_hour",
-                                                [](double v) { return v > 0.0 && Finite(v); }, "finite and > 0");
-  rep.options.margin =
-      r.Checked(root["margin"], "margin", [](double v) { return v >= 1.0 && Finite(v); }, "finite and >= 1");
+  rep.options.false_alarms_per_hour = r.Checked(
+      root["false_alarms_per_hour"], "false_alarms_per_hour", [](double v) { return v > 0.0 && Finite(v); },
+      "finite and > 0");
+  rep.options.margin = r.Checked(
+      root["margin"], "margin", [](double v) { return v >= 1.0 && Finite(v); }, "finite and >= 1");
   if (root["min_tail_events"])
-    rep.options.min_tail_events = r.Checked(root["min_tail_events"], "min_tail_events",
-                                            [](double v) { return v > 0.0 && Finite(v); }, "finite and > 0");
-  rep.hours = r.Checked(root["hours"], "hours", [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
+    rep.options.min_tail_events = r.Checked(
+        root["min_tail_events"], "min_tail_events", [](double v) { return v > 0.0 && Finite(v); }, "finite and > 0");
+  rep.hours = r.Checked(
+      root["hours"], "hours", [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
   rep.runs = r.Long(root["runs"], "runs");
   if (rep.runs < 0) r.Fail(root["runs"], "runs", "must be >= 0");
 
@@ -117,26 +120,32 @@ ThresholdFile ThresholdsFromYaml(const std::string& text, const std::string& ori
     const std::string p = "channels[" + std::to_string(i) + "]";
     const YAML::Node c = chans[i];
     r.CheckKeys(c, p,
-                {"channel", "threshold", "level", "method", "mean", "stddev", "max_statistic",
-                 "crossings_at_threshold", "expected_per_hour"},
+                {"channel", "threshold", "level", "method", "mean", "stddev", "max_statistic", "crossings_at_threshold",
+                 "expected_per_hour"},
                 {"collapse_of"});
     ChannelCalibration cc;
     cc.channel = r.String(c["channel"], p + ".channel");
     if (cc.channel.empty()) r.Fail(c["channel"], p + ".channel", "must not be empty");
-    if (!seen.insert(cc.channel).second) r.Fail(c["channel"], p + ".channel", "channel '" + cc.channel + "' appears twice");
-    cc.threshold = r.Checked(c["threshold"], p + ".threshold", [](double v) { return v > 0.0; }, "> 0");
-    cc.level = r.Checked(c["level"], p + ".level", [](double v) { return v >= 0.0; }, ">= 0");
+    if (!seen.insert(cc.channel).second)
+      r.Fail(c["channel"], p + ".channel", "channel '" + cc.channel + "' appears twice");
+    cc.threshold = r.Checked(
+        c["threshold"], p + ".threshold", [](double v) { return v > 0.0; }, "> 0");
+    cc.level = r.Checked(
+        c["level"], p + ".level", [](double v) { return v >= 0.0; }, ">= 0");
     cc.method = r.String(c["method"], p + ".method");
     if (cc.method != "empirical" && cc.method != "tail")
       r.Fail(c["method"], p + ".method", "'" + cc.method + "' is not one of empirical, tail");
     cc.mean = r.Checked(c["mean"], p + ".mean", Finite, "finite");
-    cc.stddev = r.Checked(c["stddev"], p + ".stddev", [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
-    cc.max_statistic = r.Checked(c["max_statistic"], p + ".max_statistic", [](double v) { return !std::isnan(v); },
-                                 "a number");
+    cc.stddev = r.Checked(
+        c["stddev"], p + ".stddev", [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
+    cc.max_statistic = r.Checked(
+        c["max_statistic"], p + ".max_statistic", [](double v) { return !std::isnan(v); }, "a number");
     cc.crossings_at_threshold = r.Long(c["crossings_at_threshold"], p + ".crossings_at_threshold");
-    if (cc.crossings_at_threshold < 0) r.Fail(c["crossings_at_threshold"], p + ".crossings_at_threshold", "must be >= 0");
-    cc.expected_per_hour = r.Checked(c["expected_per_hour"], p + ".expected_per_hour",
-                                     [](double v) { return v >= 0.0 && Finite(v); }, "finite and >= 0");
+    if (cc.crossings_at_threshold < 0)
+      r.Fail(c["crossings_at_threshold"], p + ".crossings_at_threshold", "must be >= 0");
+    cc.expected_per_hour = r.Checked(
+        c["expected_per_hour"], p + ".expected_per_hour", [](double v) { return v >= 0.0 && Finite(v); },
+        "finite and >= 0");
     // collapse residuals: the signal they were calibrated on (see the legacy rule below)
     std::optional<CollapseSignal> signal;
     if (c["collapse_of"]) {

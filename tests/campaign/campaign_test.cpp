@@ -1,21 +1,23 @@
 // Campaigns: file loading, sampling, the run plan, the runner (threads, journal, resume), the tables
 // and the HDF5 export. The runner tests use a synthetic run function (no flight) so that they test
 // the campaign machinery exactly; the CLI tests (tests/tools/campaign_cli_test.cpp) fly.
-#include <gtest/gtest.h>
-#include <hdf5.h>
+#include "campaign/campaign.h"
 
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 
-#include "sensors/rng.h"
-#include "campaign/campaign.h"
+#include <hdf5.h>
+
+#include <gtest/gtest.h>
+
 #include "campaign/export.h"
 #include "campaign/report.h"
 #include "campaign/runner.h"
-#include "sim/errors.h"
 #include "campaign_test_util.h"
+#include "sensors/rng.h"
+#include "sim/errors.h"
 
 namespace helisim::campaign {
 namespace {
@@ -117,9 +119,9 @@ TEST(Campaign, SamplesWhatTheDistributionSays) {
 
 TEST(Campaign, PlanIsAPureFunctionOfFileAndIndex) {
   Scratch d("plan");
-  const Campaign c = LoadCampaign(d.Write("c.yaml", std::string(kMatrix) +
-                                                         "calibration: {runs: 5}\n"
-                                                         "methods: [{name: A, bank: bank.yaml}, {name: B, bank: bank.yaml}]\n"));
+  const Campaign c = LoadCampaign(
+      d.Write("c.yaml", std::string(kMatrix) + "calibration: {runs: 5}\n"
+                                               "methods: [{name: A, bank: bank.yaml}, {name: B, bank: bank.yaml}]\n"));
   // 4 fault-free + 2 channels x (1 + 2) cells x 3 runs, per method
   ASSERT_EQ(c.runs_per_method(), 4 + 2 * 3 * 3);
   ASSERT_EQ(c.total_runs(), 2 * c.runs_per_method());
@@ -158,7 +160,8 @@ void ExpectError(const Scratch& d, const std::string& text, const std::vector<st
     LoadCampaign(path);
     ADD_FAILURE() << "no error for:\n" << text;
   } catch (const sim::ScenarioError& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << "\nmissing: " << p;
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << "\nmissing: " << p;
   }
 }
 
@@ -219,8 +222,9 @@ RunRecord FakeFly(const Campaign& c, const RunPlan& plan, const RunContext& ctx)
   if (ctx.thresholds) r.status_reason += "thr" + std::to_string(ctx.thresholds->size());
   if (!ctx.training_csv.empty()) {
     TrainingCsvWriter w(ctx.training_csv, false);
-    std::vector<sim::LogColumn> cols = {{"t", "s", ""}, {"u_col", "rad", ""}, {"u_lat", "rad", ""}, {"u_lon", "rad", ""},
-                                   {"u_ped", "rad", ""}, {"gyro_x", "rad/s", ""}, {"gps_new", "0/1", ""}};
+    std::vector<sim::LogColumn> cols = {{"t", "s", ""},        {"u_col", "rad", ""}, {"u_lat", "rad", ""},
+                                        {"u_lon", "rad", ""},  {"u_ped", "rad", ""}, {"gyro_x", "rad/s", ""},
+                                        {"gps_new", "0/1", ""}};
     if (!cell.fault_free()) cols.push_back({"fault_" + cell.channel, "0/1", ""});
     w.Begin(cols);
     // a diverged run ends early: fewer rows
@@ -423,8 +427,10 @@ TEST(CampaignExport, Hdf5ReadsBackWithLabelsAndMask) {
         const bool faulty = !cell.fault_free() && cell.channel == (j == 0 ? "gyro_x" : "gyro_y");
         ASSERT_EQ(labels[(r * S + k) * C + j], (k < rows && faulty && k >= 15) ? 1 : 0) << r << " " << k << " " << j;
       }
-      if (k < rows) EXPECT_DOUBLE_EQ(sens[(r * S + k) * C + 0], std::sin(0.1 * static_cast<double>(k)));
-      else EXPECT_TRUE(std::isnan(sens[(r * S + k) * C + 0]));
+      if (k < rows)
+        EXPECT_DOUBLE_EQ(sens[(r * S + k) * C + 0], std::sin(0.1 * static_cast<double>(k)));
+      else
+        EXPECT_TRUE(std::isnan(sens[(r * S + k) * C + 0]));
     }
   }
 }

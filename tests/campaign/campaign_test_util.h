@@ -1,13 +1,13 @@
 #pragma once
 // Shared by the campaign tests: a scratch directory with a small bank, a short base scenario with an
 // fdi: section, and campaign files written from text.
-#include <Eigen/Dense>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include <Eigen/Dense>
+#include <unistd.h>
 
 #include "fdi/io/model_io.h"
 #include "fdi/model.h"

@@ -2,7 +2,7 @@
 // its observable part drops what a channel cannot see, the Dryden part has the spec's variances,
 // and on a fault-free closed-loop flight the tuned predictor's innovations match their predicted
 // variance and are no larger than those of the 20%-off filter.
-#include <gtest/gtest.h>
+#include "campaign/kalman_baseline.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +12,8 @@
 
 #include <Eigen/Dense>
 
+#include <gtest/gtest.h>
+
 #include "dynamics/linearize.h"
 #include "dynamics/trim.h"
 #include "dynamics/vehicle.h"
@@ -19,7 +21,6 @@
 #include "fdi/model.h"
 #include "sensors/suite.h"
 #include "sim/errors.h"
-#include "campaign/kalman_baseline.h"
 #include "sim/log.h"
 #include "sim/wind.h"
 #include "tests/sim/sim_test_util.h"
@@ -186,8 +187,8 @@ TEST(KalmanBaseline, OpenLoopStepResponseMatchesTheNonlinearSimulator) {
     u_prev = u;
   }
 
-  for (const std::string name : {"gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z", "mag_x", "mag_y",
-                                 "mag_z", "gps_x", "gps_y", "gps_z", "gps_vx", "rpm", "baro_alt"}) {
+  for (const std::string name : {"gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z", "mag_x", "mag_y", "mag_z",
+                                 "gps_x", "gps_y", "gps_z", "gps_vx", "rpm", "baro_alt"}) {
     SCOPED_TRACE(name);
     const sensors::Channel c = Ch(name);
     const fdi::LinearGaussianSystem sys = LinearSensorSystem(s, c, 0.0, 0);

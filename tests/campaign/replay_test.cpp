@@ -1,11 +1,12 @@
 // The FDI on a recorded log (campaign/replay.h) against the loop: the same detections to the tick.
-#include <gtest/gtest.h>
+#include "campaign/replay.h"
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "campaign/replay.h"
+#include <gtest/gtest.h>
+
 #include "common/format.h"
 #include "logs/log_table.h"
 #include "sim/log.h"
@@ -61,9 +62,11 @@ TEST(Replay, OfflineInjectionEqualsTheLoopToTheTick) {
   EXPECT_GE(detected, 3) << "the comparison must involve real detections";
   std::vector<std::string> a, b;
   for (const auto& e : loop.events)
-    if (e.kind.rfind("fdi_", 0) == 0) a.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
+    if (e.kind.rfind("fdi_", 0) == 0)
+      a.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
   for (const auto& e : off.events)
-    if (e.kind.rfind("fdi_", 0) == 0) b.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
+    if (e.kind.rfind("fdi_", 0) == 0)
+      b.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
   EXPECT_EQ(a, b);
   std::filesystem::remove(csv);
 }
@@ -72,7 +75,8 @@ TEST(Replay, OfflineInjectionEqualsTheLoopToTheTick) {
 // alarms from the end of the warm-up on) is not that fault's detection: detected_by names the channel
 // of the first alarm raised in the fault's window.
 TEST(Replay, DetectedByIgnoresAnAlarmStandingBeforeTheOnset) {
-  const Scenario s = Load(ScenarioText("  - {channel: gyro_y, type: stuck, start: 41, duration: 10}\n", 24), "standing");
+  const Scenario s =
+      Load(ScenarioText("  - {channel: gyro_y, type: stuck, start: 41, duration: 10}\n", 24), "standing");
   fdi::MonitorConfig config = s.fdi.monitor;
   bool found = false;
   for (auto& th : config.thresholds)

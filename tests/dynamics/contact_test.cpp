@@ -1,9 +1,10 @@
 #include "dynamics/contact.h"
 
-#include <gtest/gtest.h>
+#include <cmath>
 
 #include <Eigen/Geometry>
-#include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "dynamics/state.h"
 #include "dynamics/vehicle.h"
@@ -73,16 +74,14 @@ TEST(SkidParamsTest, DefaultsValidAndSpecsCoverEveryField) {
 TEST(TerrainTest, PlaneHeightAndNormal) {
   const double theta = 0.3;
   // given pointing down: flipped inside to (sin, 0, -cos), so the ground falls toward north
-  const PlaneTerrain plane(Eigen::Vector3d(-std::sin(theta), 0.0, std::cos(theta)),
-                           Eigen::Vector3d(1.0, 2.0, -0.5));
+  const PlaneTerrain plane(Eigen::Vector3d(-std::sin(theta), 0.0, std::cos(theta)), Eigen::Vector3d(1.0, 2.0, -0.5));
   double z = 0.0;
   Eigen::Vector3d n;
   ASSERT_TRUE(plane.GroundBelow(3.0, 7.0, &z, &n));
   EXPECT_NEAR(n.z(), -std::cos(theta), 1e-15);
   EXPECT_NEAR(n.x(), std::sin(theta), 1e-15);
   EXPECT_NEAR(z, -0.5 + 2.0 * std::tan(theta), 1e-12);  // 2 m further north is lower
-  EXPECT_THROW(PlaneTerrain(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero()),
-               std::invalid_argument);
+  EXPECT_THROW(PlaneTerrain(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero()), std::invalid_argument);
 }
 
 TEST(SkidContactTest, NoForceAboveGroundAndClearanceIsSkidGap) {
@@ -96,16 +95,15 @@ TEST(SkidContactTest, NoForceAboveGroundAndClearanceIsSkidGap) {
 
   // rolled 0.1 rad right: the right skid (y > 0) drops by skid_y sin(0.1) + ...
   const double phi = 0.1;
-  const State xr = RestingState(
-      Eigen::Quaterniond(Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX())), Eigen::Vector3d(0, 0, -1.0));
+  const State xr =
+      RestingState(Eigen::Quaterniond(Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX())), Eigen::Vector3d(0, 0, -1.0));
   const double lowest = 1.0 - (p.skid_height * std::cos(phi) + p.skid_y * std::sin(phi));
   EXPECT_NEAR(LowestSkidClearance(xr, p, ground), lowest, 1e-14);
 
   // sinking at 1 m/s: touchdown speed of the lowest point is 1 m/s; rolling right adds to it
   State xs = xr;
   xs.segment<3>(kVelU) =
-      Eigen::Quaterniond(Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX())).inverse() *
-      Eigen::Vector3d(0, 0, 1.0);
+      Eigen::Quaterniond(Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX())).inverse() * Eigen::Vector3d(0, 0, 1.0);
   EXPECT_NEAR(TouchdownSpeed(xs, p, ground), 1.0, 1e-14);
   xs[kP] = 2.0;  // rolling right at 2 rad/s: the right skid goes down at extra p (r x) . down
   EXPECT_GT(TouchdownSpeed(xs, p, ground), 1.0);
@@ -128,9 +126,8 @@ TEST(SkidContactTest, SpringDamperAndFrictionOnePointByHand) {
   EXPECT_NEAR(c.max_penetration, d, 1e-15);
   EXPECT_NEAR(c.max_normal_speed, 0.1, 1e-15);
   // friction acts at the skid bottom, below the c.g.: it pitches the nose down (M < 0)
-  EXPECT_NEAR(c.moment_B.y(), 4.0 * p.skid_height * c.force_B.x() / 4.0 +
-                                  (p.skid_x_front + p.skid_x_rear) * 2.0 * normal,
-              1e-9);
+  EXPECT_NEAR(c.moment_B.y(),
+              4.0 * p.skid_height * c.force_B.x() / 4.0 + (p.skid_x_front + p.skid_x_rear) * 2.0 * normal, 1e-9);
 
   // lifting off fast: the damping would pull: the force is clipped at 0 (only compressive)
   x[kVelW] = -1.0;

@@ -3,13 +3,14 @@
 
 #include "dynamics/linearize.h"
 
-#include <gtest/gtest.h>
-
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <iostream>
+
+#include <Eigen/Eigenvalues>
+
+#include <gtest/gtest.h>
 
 #include "dynamics/trim.h"
 
@@ -71,8 +72,7 @@ TEST(Linearize, AnalyticEntriesAtHover) {
 }
 
 // RK4 for the nonlinear model with fixed controls
-State Rk4(const State& x, const Controls& u, double dt, const VehicleParams& p,
-          const Environment& env) {
+State Rk4(const State& x, const Controls& u, double dt, const VehicleParams& p, const Environment& env) {
   const Wind w;
   State k1, k2, k3, k4;
   Derivatives(0.0, x, u, w, p, env, &k1);
@@ -87,9 +87,8 @@ State Rk4(const State& x, const Controls& u, double dt, const VehicleParams& p,
 // Propagates the perturbation dx0 (and control step du) for 0.2 s with the nonlinear model
 // and with the linear model; returns max_t |dx_nl - dx_lin| / max_t |dx_nl| (norm over all 16
 // SI components).
-double LinearPredictionError(const TrimResult& t, const Eigen::VectorXd& dx0,
-                             const Eigen::Vector4d& du, const VehicleParams& p,
-                             const Environment& env) {
+double LinearPredictionError(const TrimResult& t, const Eigen::VectorXd& dx0, const Eigen::Vector4d& du,
+                             const VehicleParams& p, const Environment& env) {
   const LinearModel m = Linearize(t.x, t.u, Wind{}, p, env);
   Controls u = t.u;
   u.col += du[0];
@@ -105,8 +104,7 @@ double LinearPredictionError(const TrimResult& t, const Eigen::VectorXd& dx0,
     x = Rk4(x, u, dt, p, env);
     xr = Rk4(xr, t.u, dt, p, env);
     auto f = [&](const Eigen::VectorXd& s) -> Eigen::VectorXd { return m.A * s + m.B * du; };
-    const Eigen::VectorXd k1 = f(z), k2 = f(z + 0.5 * dt * k1), k3 = f(z + 0.5 * dt * k2),
-                          k4 = f(z + dt * k3);
+    const Eigen::VectorXd k1 = f(z), k2 = f(z + 0.5 * dt * k1), k3 = f(z + 0.5 * dt * k2), k4 = f(z + dt * k3);
     z += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
     const Eigen::VectorXd e_nl = ErrorBetween(xr, x);
     max_err = std::max(max_err, (e_nl - z).norm());
@@ -136,11 +134,9 @@ TEST(Linearize, PredictsSmallPerturbationsOfTheNonlinearModel) {
   const double e_hover_half = LinearPredictionError(hover, 0.5 * dx, no_step, p, env);
   const Eigen::Vector4d step(0.002, 0.001, -0.001, 0.002);
   const double e_step = LinearPredictionError(cruise, Eigen::VectorXd::Zero(16), step, p, env);
-  const double e_step_half =
-      LinearPredictionError(cruise, Eigen::VectorXd::Zero(16), 0.5 * step, p, env);
-  std::cout << "relative linear prediction error over 0.2 s: hover " << e_hover << " (half size "
-            << e_hover_half << "), 10 m/s " << e_cruise << ", 10 m/s control step " << e_step
-            << " (half size " << e_step_half << ")\n";
+  const double e_step_half = LinearPredictionError(cruise, Eigen::VectorXd::Zero(16), 0.5 * step, p, env);
+  std::cout << "relative linear prediction error over 0.2 s: hover " << e_hover << " (half size " << e_hover_half
+            << "), 10 m/s " << e_cruise << ", 10 m/s control step " << e_step << " (half size " << e_step_half << ")\n";
   EXPECT_LT(e_hover, 0.005);
   EXPECT_LT(e_cruise, 0.01);
   EXPECT_LT(e_step, 0.03);
@@ -169,8 +165,7 @@ TEST(Linearize, HoverEigenvaluesShowFlapCoupledRollAndPitchModes) {
   const double inv_tau = p.mr_lock_fb * p.omega_nom / 16.0;
   const double k = p.mr_hub_stiffness + t.aux.thrust_mr * p.mr_hub_height;
   auto mode = [&](double inertia) {
-    return std::complex<double>(-0.5 * inv_tau,
-                                std::sqrt(k / inertia - 0.25 * inv_tau * inv_tau));
+    return std::complex<double>(-0.5 * inv_tau, std::sqrt(k / inertia - 0.25 * inv_tau * inv_tau));
   };
   for (const auto& expected : {mode(p.ixx), mode(p.iyy)}) {
     double best = 1e9;

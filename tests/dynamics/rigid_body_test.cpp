@@ -1,10 +1,10 @@
 // Rigid-body checks with the aerodynamics off: torque-free rotation conserves energy and angular
 // momentum; free fall is g t^2 / 2.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <iostream>
+
+#include <gtest/gtest.h>
 
 #include "dynamics/vehicle.h"
 
@@ -72,8 +72,8 @@ TEST(RigidBody, TorqueFreeTumblingConservesEnergyAndAngularMomentum) {
       max_w_change = std::max(max_w_change, (x.segment<3>(kP) - w0).norm());
     }
   }
-  std::cout << "torque-free 100 s: rel. energy error " << max_rel_e << ", |H| " << max_rel_h
-            << ", H_W vector " << max_rel_hvec << "\n";
+  std::cout << "torque-free 100 s: rel. energy error " << max_rel_e << ", |H| " << max_rel_h << ", H_W vector "
+            << max_rel_hvec << "\n";
   EXPECT_LT(max_rel_e, 1e-9);
   EXPECT_LT(max_rel_h, 1e-9);
   EXPECT_LT(max_rel_hvec, 1e-9);

@@ -3,10 +3,10 @@
 
 #include "dynamics/trim.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <iostream>
+
+#include <gtest/gtest.h>
 
 namespace helisim::dynamics {
 namespace {
@@ -23,13 +23,11 @@ double PitchOf(const State& x) {
 }
 
 void Print(const char* name, const TrimResult& t) {
-  std::cout << name << ": col " << t.u.col << " lat " << t.u.lat << " lon " << t.u.lon << " ped "
-            << t.u.ped << " rad; roll " << RollOf(t.x) * kRad2Deg << " pitch "
-            << PitchOf(t.x) * kRad2Deg << " deg; a1 " << t.x[kA1] << " b1 " << t.x[kB1]
-            << "; T " << t.aux.thrust_mr << " N, T_tr " << t.aux.thrust_tr << " N, Q "
-            << t.aux.torque_mr << " N m, v_i " << t.aux.induced_velocity << " m/s, throttle "
-            << t.aux.throttle << ", residual " << t.max_residual << ", iterations "
-            << t.iterations << "\n";
+  std::cout << name << ": col " << t.u.col << " lat " << t.u.lat << " lon " << t.u.lon << " ped " << t.u.ped
+            << " rad; roll " << RollOf(t.x) * kRad2Deg << " pitch " << PitchOf(t.x) * kRad2Deg << " deg; a1 "
+            << t.x[kA1] << " b1 " << t.x[kB1] << "; T " << t.aux.thrust_mr << " N, T_tr " << t.aux.thrust_tr << " N, Q "
+            << t.aux.torque_mr << " N m, v_i " << t.aux.induced_velocity << " m/s, throttle " << t.aux.throttle
+            << ", residual " << t.max_residual << ", iterations " << t.iterations << "\n";
 }
 
 TEST(Trim, HoverMatchesTheHandbookFigures) {
@@ -51,8 +49,7 @@ TEST(Trim, HoverMatchesTheHandbookFigures) {
   const double W = p.mass * env.gravity;
   const double v_i = t.aux.induced_velocity;
   const double rho = env.air_density;
-  const double downwash_drag =
-      0.5 * rho * (p.fus_area_z * v_i * v_i + p.ht_area * std::pow(p.wake_k_lambda * v_i, 2));
+  const double downwash_drag = 0.5 * rho * (p.fus_area_z * v_i * v_i + p.ht_area * std::pow(p.wake_k_lambda * v_i, 2));
   const double weight_along_z = W * std::cos(RollOf(t.x)) * std::cos(PitchOf(t.x));
   EXPECT_NEAR(t.aux.thrust_mr, weight_along_z + downwash_drag, 1e-3 * W);
   EXPECT_GT(t.aux.thrust_mr, W);

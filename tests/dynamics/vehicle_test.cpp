@@ -3,12 +3,12 @@
 
 #include "dynamics/vehicle.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "dynamics/trim.h"
 
@@ -128,13 +128,10 @@ TEST(SolveInflow, ConvergesTightlyOverTheFlightEnvelope) {
         ASSERT_TRUE(s.converged) << theta << " " << mu << " " << mu_z;
         max_it = std::max(max_it, s.iterations);
         // residual of the inflow equation and of the thrust equation with clipping
-        const double ct_raw = 0.5 * a_sigma * (theta * (1.0 / 3.0 + 0.5 * mu * mu) +
-                                               0.5 * (mu_z - s.lambda0));
+        const double ct_raw = 0.5 * a_sigma * (theta * (1.0 / 3.0 + 0.5 * mu * mu) + 0.5 * (mu_z - s.lambda0));
         const double ct = std::min(std::max(ct_raw, -0.0055), 0.0055);
         EXPECT_NEAR(s.ct, ct, 1e-16);
-        const double res = 2 * 0.9 * s.lambda0 *
-                               std::sqrt(mu * mu + (s.lambda0 - mu_z) * (s.lambda0 - mu_z)) -
-                           ct;
+        const double res = 2 * 0.9 * s.lambda0 * std::sqrt(mu * mu + (s.lambda0 - mu_z) * (s.lambda0 - mu_z)) - ct;
         EXPECT_LT(std::abs(res), 1e-15) << theta << " " << mu << " " << mu_z;
         EXPECT_LE(std::abs(s.ct), 0.0055);
       }
@@ -147,8 +144,7 @@ TEST(Derivatives, QuaternionKinematicsPreserveTheNorm) {
   const VehicleParams p;
   const Environment env;
   State x = LevelHoverState(p);
-  const Eigen::Quaterniond q =
-      Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -2, 0.5).normalized()));
+  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -2, 0.5).normalized()));
   x[kQw] = q.w();
   x[kQx] = q.x();
   x[kQy] = q.y();
@@ -241,8 +237,7 @@ TEST(Derivatives, LateralFlappingIsOddInRollAndEvenElsewhere) {
   const double T = a0.thrust_mr;
   EXPECT_NEAR(ap.force_B.y() - a0.force_B.y(), T * 0.03, 1e-12);
   EXPECT_NEAR(am.force_B.y() - a0.force_B.y(), -T * 0.03, 1e-12);
-  EXPECT_NEAR(ap.moment_B.x() - a0.moment_B.x(),
-              (p.mr_hub_stiffness + T * p.mr_hub_height) * 0.03, 1e-12);
+  EXPECT_NEAR(ap.moment_B.x() - a0.moment_B.x(), (p.mr_hub_stiffness + T * p.mr_hub_height) * 0.03, 1e-12);
   EXPECT_NEAR(ap.moment_B.x() - a0.moment_B.x(), -(am.moment_B.x() - a0.moment_B.x()), 1e-12);
   for (int i : {0, 2}) {
     EXPECT_NEAR(ap.force_B[i], a0.force_B[i], 1e-12);
@@ -291,8 +286,7 @@ TEST(Derivatives, AuxOutputsAreConsistent) {
   State d;
   AuxOutputs a;
   Derivatives(0.0, t.x, t.u, Wind{}, p, env, &d, &a);
-  const Eigen::Vector3d g_B =
-      AttitudeOf(t.x).toRotationMatrix().transpose() * Eigen::Vector3d(0, 0, env.gravity);
+  const Eigen::Vector3d g_B = AttitudeOf(t.x).toRotationMatrix().transpose() * Eigen::Vector3d(0, 0, env.gravity);
   EXPECT_LT((a.specific_force_B - (a.force_B / p.mass - g_B)).norm(), 1e-12);
   // in hover trim the accelerometer reads -g_B
   EXPECT_LT((a.specific_force_B + g_B).norm(), 1e-8);

@@ -3,10 +3,10 @@
 
 #include "fdi/calibrate.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "fdi/errors.h"
 
@@ -109,7 +109,7 @@ TEST(ThresholdCalibrator, TailExtrapolationIsCloseToTheAnalyticQuantile) {
 // the rest sets the level (the tail fit alone would extrapolate below it).
 TEST(ThresholdCalibrator, BelowOneAllowedCrossingTheLevelIsAtLeastTheLargestValue) {
   ThresholdCalibrator cal({"a", "b"}, kDt);
-  Feed(cal, 36000, 7);  // 0.1 h of Exp(1)
+  Feed(cal, 36000, 7);        // 0.1 h of Exp(1)
   FeedOutliers(cal, {60.0});  // one outlier on channel a
   CalibrationOptions o;
   o.false_alarms_per_hour = 1.0;  // lambda T = 0.1

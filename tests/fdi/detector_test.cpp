@@ -2,9 +2,9 @@
 
 #include "fdi/detector.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "fdi_test_util.h"
 

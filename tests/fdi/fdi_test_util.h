@@ -2,13 +2,14 @@
 // Helpers shared by tests/fdi/*_test.cpp: a seeded Gaussian generator (own Box-Muller, so results do
 // not depend on the standard library's normal_distribution), known test systems and their simulation.
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdint>
 #include <random>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include "fdi/okid.h"
 
@@ -69,9 +70,8 @@ inline LinearSystem RandomStableSystem(int m, int q, std::uint64_t seed) {
 inline std::vector<std::complex<double>> SortedEigenvalues(const Eigen::MatrixXd& A) {
   Eigen::EigenSolver<Eigen::MatrixXd> es(A);
   std::vector<std::complex<double>> ev(es.eigenvalues().data(), es.eigenvalues().data() + A.rows());
-  std::sort(ev.begin(), ev.end(), [](auto a, auto b) {
-    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
-  });
+  std::sort(ev.begin(), ev.end(),
+            [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
   return ev;
 }
 
@@ -103,8 +103,8 @@ inline std::vector<Eigen::MatrixXd> TrueMarkov(const LinearSystem& s, int count)
   return Y;
 }
 
-inline double StackedRelativeError(const std::vector<Eigen::MatrixXd>& a,
-                                   const std::vector<Eigen::MatrixXd>& b, std::size_t count) {
+inline double StackedRelativeError(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b,
+                                   std::size_t count) {
   double num = 0, den = 0;
   for (std::size_t k = 0; k < count; ++k) {
     num += (a[k] - b[k]).squaredNorm();

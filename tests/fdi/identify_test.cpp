@@ -131,8 +131,11 @@ TEST(Identify, UserErrorsAreTypedAndNamed) {
   Experiment s{e.u.leftCols(60), e.y.leftCols(60)};
   ExpectThrowWith<TooFewSamplesError>([&] { IdentifyModel({s}, 0.01, in, out, o); }, "53 unknowns");
   Experiment tiny{e.u.leftCols(8), e.y.leftCols(8)};
-  ExpectThrowWith<TooFewSamplesError>([&] { IdentifyModel({e, tiny}, 0.01, in, out, o); },
-                                      "experiment 1 has 8 samples, not more than p = 10");
+  ExpectThrowWith<TooFewSamplesError>(
+      [&] {
+        IdentifyModel({e, tiny}, 0.01, in, out, o);
+      },
+      "experiment 1 has 8 samples, not more than p = 10");
   // option errors
   IdentifyOptions bad = o;
   bad.okid.markov_parameters = 0;

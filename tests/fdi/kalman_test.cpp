@@ -3,9 +3,9 @@
 
 #include "fdi/kalman.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "fdi/errors.h"
 #include "fdi_test_util.h"

@@ -2,10 +2,10 @@
 
 #include "fdi/io/model_io.h"
 
-#include <gtest/gtest.h>
-
 #include <cstdio>
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "fdi/errors.h"
 #include "fdi/identify.h"

@@ -3,9 +3,9 @@
 
 #include "fdi/monitor.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "fdi/calibrate.h"
 #include "fdi/detector.h"
@@ -78,7 +78,7 @@ struct Trace {
 };
 
 Trace RunMonitor(FdiMonitor& mon, const Eigen::MatrixXd& u, const Eigen::MatrixXd& y,
-          const std::vector<EnvelopeSample>& env = {}) {
+                 const std::vector<EnvelopeSample>& env = {}) {
   Trace t;
   const Eigen::Index N = u.cols();
   t.persistent.resize(static_cast<Eigen::Index>(mon.residual_channels().size()), N);
@@ -104,7 +104,8 @@ TEST(FdiMonitor, DedicatedBankIsolatesAStepFaultAtTheExpectedSample) {
   const TwoChannel sys;
   const long kf = 300;
   Eigen::MatrixXd u, y;
-  sys.Simulate(1000, 11, [&](int j, long k) { return j == 1 && k >= kf ? 40.0 * sys.sv : 0.0; }, u, y);
+  sys.Simulate(
+      1000, 11, [&](int j, long k) { return j == 1 && k >= kf ? 40.0 * sys.sv : 0.0; }, u, y);
   for (int P : {1, 4}) {
     MonitorConfig cfg;
     cfg.detector.persistence = P;
@@ -129,7 +130,8 @@ TEST(FdiMonitor, DedicatedBankIsolatesAStepFaultAtTheExpectedSample) {
 TEST(FdiMonitor, ResidualIsWeightedSquaredErrorWithDefaultWeights) {
   const TwoChannel sys;
   Eigen::MatrixXd u, y;
-  sys.Simulate(400, 12, [](int, long) { return 0.0; }, u, y);
+  sys.Simulate(
+      400, 12, [](int, long) { return 0.0; }, u, y);
   MonitorConfig cfg;
   cfg.residuals = {{"y0", {}, {}, 1}, {"both", {"y0", "y1"}, {2.0, 3.0}, 1}, {"smooth", {"y1"}, {}, 5}};
   FdiMonitor mon(sys.bank(), cfg, kDt);
@@ -156,7 +158,8 @@ TEST(FdiMonitor, ResidualIsWeightedSquaredErrorWithDefaultWeights) {
 TEST(FdiMonitor, WarmUpDeclaresNothingAndReportsNaN) {
   const TwoChannel sys;
   Eigen::MatrixXd u, y;
-  sys.Simulate(300, 13, [](int j, long k) { return j == 0 && k >= 50 && k < 200 ? 5.0 : 0.0; }, u, y);
+  sys.Simulate(
+      300, 13, [](int j, long k) { return j == 0 && k >= 50 && k < 200 ? 5.0 : 0.0; }, u, y);
   MonitorConfig cfg;
   cfg.thresholds = Thresholds({"y0", "y1"}, 50.0);
   cfg.warmup_s = 1.0;  // 100 samples
@@ -185,7 +188,8 @@ std::vector<EnvelopeSample> OutsideBetween(long N, long from, long to) {
 TEST(FdiMonitor, DetectionOutsideTheEnvelopeIsAWarningConfirmedAtReEntry) {
   const TwoChannel sys;
   Eigen::MatrixXd u, y;
-  sys.Simulate(500, 14, [](int j, long k) { return j == 1 && k >= 150 && k < 300 ? 5.0 : 0.0; }, u, y);
+  sys.Simulate(
+      500, 14, [](int j, long k) { return j == 1 && k >= 150 && k < 300 ? 5.0 : 0.0; }, u, y);
   MonitorConfig cfg;
   cfg.thresholds = Thresholds({"y0", "y1"}, 50.0);
   cfg.warmup_s = 0.0;
@@ -216,7 +220,8 @@ TEST(FdiMonitor, DetectionOutsideTheEnvelopeIsAWarningConfirmedAtReEntry) {
 TEST(FdiMonitor, WarningIsWithdrawnIfTheDetectionEndsOutside) {
   const TwoChannel sys;
   Eigen::MatrixXd u, y;
-  sys.Simulate(400, 15, [](int j, long k) { return j == 0 && k >= 120 && k < 150 ? 5.0 : 0.0; }, u, y);
+  sys.Simulate(
+      400, 15, [](int j, long k) { return j == 0 && k >= 120 && k < 150 ? 5.0 : 0.0; }, u, y);
   MonitorConfig cfg;
   cfg.thresholds = Thresholds({"y0", "y1"}, 50.0);
   cfg.warmup_s = 0.0;
@@ -235,7 +240,8 @@ TEST(FdiMonitor, WarningIsWithdrawnIfTheDetectionEndsOutside) {
 TEST(FdiMonitor, EnvelopeLimitsAreConfigurableAndCanBeDisabled) {
   const TwoChannel sys;
   Eigen::MatrixXd u, y;
-  sys.Simulate(50, 16, [](int j, long k) { return j == 0 && k >= 10 ? 5.0 : 0.0; }, u, y);
+  sys.Simulate(
+      50, 16, [](int j, long k) { return j == 0 && k >= 10 ? 5.0 : 0.0; }, u, y);
   std::vector<EnvelopeSample> env(50);
   for (auto& e : env) e.roll = 0.2;  // > 10 deg
   MonitorConfig cfg;
@@ -271,7 +277,8 @@ TEST(FdiMonitor, SlowModelStepsEveryNthSampleAndHoldsItsPrediction) {
   bank.models[1].dt = 2 * kDt;
   bank.models[1].K(0, 0) = 0.3;
   Eigen::MatrixXd u, y;
-  sys.Simulate(200, 17, [](int, long) { return 0.0; }, u, y);
+  sys.Simulate(
+      200, 17, [](int, long) { return 0.0; }, u, y);
   MonitorConfig cfg;
   cfg.warmup_s = 0.0;
   FdiMonitor mon(bank, cfg, kDt);
@@ -347,7 +354,8 @@ TEST(FdiMonitor, GlobalChiSquareHasMeanQOnFaultFreeDataAndNamesTheFaultyOutput) 
   Bank bank;
   bank.models = {m};
   Eigen::MatrixXd u, y;
-  SimulateInnovationForm(m, 40000, 21, [](int, long) { return 0.0; }, u, y);
+  SimulateInnovationForm(
+      m, 40000, 21, [](int, long) { return 0.0; }, u, y);
   MonitorConfig cfg;
   cfg.structure = BankStructure::kGlobal;
   cfg.warmup_s = 0.0;
@@ -360,11 +368,12 @@ TEST(FdiMonitor, GlobalChiSquareHasMeanQOnFaultFreeDataAndNamesTheFaultyOutput) 
     sum2 += mon.residual()(0) * mon.residual()(0);
   }
   const double n = static_cast<double>(u.cols());
-  EXPECT_NEAR(sum / n, 3.0, 0.06);                           // chi-square(3): mean 3, sd sqrt(6)/sqrt(n) = 0.012
+  EXPECT_NEAR(sum / n, 3.0, 0.06);                          // chi-square(3): mean 3, sd sqrt(6)/sqrt(n) = 0.012
   EXPECT_NEAR(sum2 / n - (sum / n) * (sum / n), 6.0, 0.4);  // variance 2 q
 
   // a step on output c (raw sd 0.5 * 0.22): alarm on the global channel, c named
-  SimulateInnovationForm(m, 600, 22, [](int j, long k) { return j == 2 && k >= 300 ? 2.0 : 0.0; }, u, y);
+  SimulateInnovationForm(
+      m, 600, 22, [](int j, long k) { return j == 2 && k >= 300 ? 2.0 : 0.0; }, u, y);
   cfg.thresholds = {{"global", 40.0, 0.0, 1.0}};
   cfg.clear_s = 100.0;
   FdiMonitor mon2(bank, cfg, kDt);
@@ -383,7 +392,8 @@ TEST(FdiMonitor, GeneralizedSchemeIsolatesOneFault) {
   for (int f = 0; f < 3; ++f) {
     Eigen::MatrixXd u, y;
     const double size = 40.0 * std::sqrt(m.innovation_covariance(f, f)) * m.output_scale(f);
-    SimulateInnovationForm(m, 800, 30 + f, [&](int j, long k) { return j == f && k >= 400 ? size : 0.0; }, u, y);
+    SimulateInnovationForm(
+        m, 800, 30 + f, [&](int j, long k) { return j == f && k >= 400 ? size : 0.0; }, u, y);
     MonitorConfig cfg;
     cfg.structure = BankStructure::kGeneralized;
     cfg.thresholds = Thresholds({"a", "b", "c"}, 60.0);
@@ -410,8 +420,11 @@ TEST(FdiMonitor, GeneralizedNeverDeclaresAResidualThatHasNotStarted) {
   Eigen::MatrixXd u, y;
   const double sb = 40.0 * std::sqrt(m.innovation_covariance(1, 1)) * m.output_scale(1);
   const double sc = 40.0 * std::sqrt(m.innovation_covariance(2, 2)) * m.output_scale(2);
-  SimulateInnovationForm(m, 600, 41, [&](int j, long k) { return k >= 300 ? (j == 1 ? sb : j == 2 ? sc : 0.0) : 0.0; },
-                         u, y);
+  SimulateInnovationForm(
+      m, 600, 41, [&](int j, long k) { return k >= 300 ? (j == 1   ? sb
+                                                          : j == 2 ? sc
+                                                                   : 0.0)
+                                                       : 0.0; }, u, y);
   MonitorConfig cfg;
   cfg.structure = BankStructure::kGeneralized;
   cfg.residuals = {{"a", {}, {}, 1000}, {"b", {}, {}, 1}, {"c", {}, {}, 1}};
@@ -428,7 +441,8 @@ TEST(GeneralizedObservers, VirtualSensorNeverSeesItsOwnOutput) {
   const StateSpaceModel m = ThreeOutputModel();
   GeneralizedObservers clean(m), faulty(m);
   Eigen::MatrixXd u, y;
-  SimulateInnovationForm(m, 500, 41, [](int, long) { return 0.0; }, u, y);
+  SimulateInnovationForm(
+      m, 500, 41, [](int, long) { return 0.0; }, u, y);
   double se = 0.0, moved = 0.0;
   for (Eigen::Index k = 0; k < u.cols(); ++k) {
     Eigen::VectorXd yf = y.col(k);
@@ -453,7 +467,8 @@ TEST(GeneralizedObservers, VirtualSensorNeverSeesItsOwnOutput) {
 TEST(FdiMonitor, CusumRunsOnTheStandardizedResidual) {
   const TwoChannel sys;
   Eigen::MatrixXd u, y;
-  sys.Simulate(500, 18, [](int j, long k) { return j == 0 && k >= 250 ? 0.15 : 0.0; }, u, y);
+  sys.Simulate(
+      500, 18, [](int j, long k) { return j == 0 && k >= 250 ? 0.15 : 0.0; }, u, y);
   MonitorConfig cfg;
   cfg.detector.type = DetectorType::kCusum;
   cfg.detector.persistence = 2;
@@ -477,12 +492,13 @@ TEST(FdiMonitor, CusumRunsOnTheStandardizedResidual) {
 TEST(FdiMonitor, CalibratedThresholdsHoldTheirFalseAlarmRateOnOtherSeeds) {
   const TwoChannel sys;
   MonitorConfig cfg;
-  cfg.clear_s = 0.0;  // every up-crossing can be an alarm
+  cfg.clear_s = 0.0;      // every up-crossing can be an alarm
   const long N = 180000;  // half an hour per run
   ThresholdCalibrator cal({"y0", "y1"}, kDt);
   for (std::uint64_t seed : {101u, 102u}) {
     Eigen::MatrixXd u, y;
-    sys.Simulate(N, seed, [](int, long) { return 0.0; }, u, y);
+    sys.Simulate(
+        N, seed, [](int, long) { return 0.0; }, u, y);
     FdiMonitor mon(sys.bank(), cfg, kDt);
     cal.BeginRun();
     for (Eigen::Index k = 0; k < N; ++k) {
@@ -503,7 +519,8 @@ TEST(FdiMonitor, CalibratedThresholdsHoldTheirFalseAlarmRateOnOtherSeeds) {
   double hours = 0.0;
   for (std::uint64_t seed : {201u, 202u}) {
     Eigen::MatrixXd u, y;
-    sys.Simulate(N, seed, [](int, long) { return 0.0; }, u, y);
+    sys.Simulate(
+        N, seed, [](int, long) { return 0.0; }, u, y);
     FdiMonitor mon(sys.bank(), cfg, kDt);
     alarms += static_cast<long>(OfKind(RunMonitor(mon, u, y).events, "fdi_alarm").size());
     hours += (N - 100) * kDt / 3600.0;
@@ -520,9 +537,10 @@ TEST(FdiMonitor, IncrementCollapseResidualSeesAStuckOrScaledSensor) {
   const TwoChannel sys;
   const long N = 1200, k_stuck = 400, k_scaled = 800, W = 50;
   Eigen::MatrixXd u, y;
-  sys.Simulate(N, 21, [](int, long) { return 0.0; }, u, y);
+  sys.Simulate(
+      N, 21, [](int, long) { return 0.0; }, u, y);
   for (long k = k_stuck; k < k_scaled; ++k) y(0, k) = y(0, k_stuck - 1);  // y0 stuck at its last value
-  for (long k = k_scaled; k < N; ++k) y(1, k) *= 0.5;                      // y1 at half its reading
+  for (long k = k_scaled; k < N; ++k) y(1, k) *= 0.5;                     // y1 at half its reading
   MonitorConfig cfg;
   ResidualSpec inc{"y0.flat", {"y0"}, {}, static_cast<int>(W)};
   inc.collapse = true;
@@ -566,7 +584,8 @@ TEST(FdiMonitor, IncrementCollapseResidualSeesAStuckOrScaledSensor) {
 TEST(FdiMonitor, SmoothedResidualStartsItsDetectorWithAFullWindow) {
   const TwoChannel sys;
   Eigen::MatrixXd u, y;
-  sys.Simulate(100, 31, [](int, long) { return 0.0; }, u, y);
+  sys.Simulate(
+      100, 31, [](int, long) { return 0.0; }, u, y);
   const int W = 20;
   MonitorConfig cfg;
   cfg.warmup_s = 0.0;
@@ -598,12 +617,14 @@ TEST(FdiMonitor, CollapseThresholdsHoldOnlyForTheirSignal) {
     FAIL();
   } catch (const MonitorConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("'y0.flat' was calibrated on the collapse of the prediction error"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
   c.thresholds[1].collapse_of.reset();
   c.thresholds[0].collapse_of = CollapseSignal::kIncrement;  // y0 is not a collapse residual
   EXPECT_THROW(FdiMonitor(sys.bank(), c, kDt), MonitorConfigError);
-  EXPECT_EQ(ParseCollapseSignal(CollapseSignalName(CollapseSignal::kPredictionError)), CollapseSignal::kPredictionError);
+  EXPECT_EQ(ParseCollapseSignal(CollapseSignalName(CollapseSignal::kPredictionError)),
+            CollapseSignal::kPredictionError);
   EXPECT_THROW(ParseCollapseSignal("variance"), MonitorConfigError);
 }
 

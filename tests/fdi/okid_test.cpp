@@ -69,8 +69,7 @@ TEST(Okid, NoiseFreeRecoversMarkovParametersEigenvaluesAndImpulseResponse) {
       EXPECT_LT(testing::StackedRelativeError(from_obs, truth, 41), 1e-8);
       // impulse response of the realized model
       LinearSystem id{r.A, r.B, r.C, r.D};
-      EXPECT_LT(testing::StackedRelativeError(testing::TrueMarkov(id, 60), testing::TrueMarkov(sys, 60), 61),
-                1e-8);
+      EXPECT_LT(testing::StackedRelativeError(testing::TrueMarkov(id, 60), testing::TrueMarkov(sys, 60), 61), 1e-8);
       const auto ev = testing::SortedEigenvalues(r.A);
       const auto ev_true = testing::SortedEigenvalues(sys.A);
       for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(ev[i] - ev_true[i]), 1e-6) << i;

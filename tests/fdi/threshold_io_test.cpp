@@ -4,11 +4,11 @@
 
 #include "fdi/io/threshold_io.h"
 
-#include <gtest/gtest.h>
-
 #include <cstdio>
 #include <fstream>
 #include <regex>
+
+#include <gtest/gtest.h>
 
 #include "fdi/identify.h"
 #include "fdi/io/model_io.h"
@@ -117,7 +117,7 @@ TEST(ThresholdIo, BadInputsAreLocatedErrors) {
   ExpectError("\"acc \\\"z\\\"\"", "\"gyro_x\"", "appears twice");
   ExpectError("channels:", "channels: []\nold:", "old");
   EXPECT_THROW(ThresholdsFromYaml("format_version: 1\nchannels: [", "thr.yaml"), ThresholdFileError);  // syntax
-  EXPECT_THROW(ThresholdsFromYaml("- 1\n- 2\n", "thr.yaml"), ThresholdFileError);  // not a mapping
+  EXPECT_THROW(ThresholdsFromYaml("- 1\n- 2\n", "thr.yaml"), ThresholdFileError);                      // not a mapping
   EXPECT_THROW(ReadThresholdFile("/nonexistent/thr.yaml"), ThresholdFileError);
   std::string text = ThresholdsToYaml(SampleReport(), SampleConfig());
   text.replace(text.find("min_tail_events: 4\n"), 19, "");
@@ -210,7 +210,8 @@ TEST(ModelIoNewKeys, RoundTripAndOldFiles) {
     ModelFromYaml(bad, "m.yaml");
     FAIL();
   } catch (const ModelFileError& e) {
-    EXPECT_TRUE(std::regex_search(std::string(e.what()), std::regex("^m\\.yaml:[0-9]+:[0-9]+: 'innovation_covariance'")))
+    EXPECT_TRUE(
+        std::regex_search(std::string(e.what()), std::regex("^m\\.yaml:[0-9]+:[0-9]+: 'innovation_covariance'")))
         << e.what();
   }
   bad = text;
@@ -224,8 +225,8 @@ TEST(IdentifyModel, InnovationCovarianceIsTheOneStepErrorCovariance) {
   const Experiment e = testing::Simulate(sys, 4000, g, 0.1, 0.1, Eigen::VectorXd::Zero(6));
   const StateSpaceModel m = IdentifiedModel();
   const Eigen::Index first = FitWarmup(m, 1);
-  const Eigen::MatrixXd err = (m.output_scale.cwiseInverse().asDiagonal() * (e.y - PredictOneStep(m, e.u, e.y)))
-                                  .rightCols(e.y.cols() - first);
+  const Eigen::MatrixXd err =
+      (m.output_scale.cwiseInverse().asDiagonal() * (e.y - PredictOneStep(m, e.u, e.y))).rightCols(e.y.cols() - first);
   const Eigen::MatrixXd c = err.colwise() - err.rowwise().mean();
   const Eigen::MatrixXd S = c * c.transpose() / static_cast<double>(c.cols());
   EXPECT_LT((S - m.innovation_covariance).norm(), 1e-12 * S.norm());

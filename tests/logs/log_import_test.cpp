@@ -2,12 +2,12 @@
 // auto-selection and ground truth on the shipped logs.
 #include "logs/log_import.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "logs/log_table.h"
 #include "tests/logs/ulog_writer.h"
@@ -24,7 +24,8 @@ using test_data::DataDir;
 using test_data::MapsDir;
 
 ulog::ULogContents Read(const std::vector<std::uint8_t>& b) {
-  return ulog::CollectULogTopicsBytes(b.data(), b.size(), "synthetic.ulg", [](const std::string&, std::uint8_t) { return true; });
+  return ulog::CollectULogTopicsBytes(b.data(), b.size(), "synthetic.ulg",
+                                      [](const std::string&, std::uint8_t) { return true; });
 }
 
 const char* kTestMap = R"(
@@ -61,7 +62,8 @@ std::vector<std::uint8_t> ResamplerLog(std::vector<std::uint64_t>* mag_times) {
   w.Format("mag_t:uint64_t timestamp;float[3] v;");
   w.Subscribe(0, 1, "imu_t");
   w.Subscribe(0, 2, "mag_t");
-  const std::vector<std::uint64_t> mt = {1000000, 1013000, 1030000, 1030500, 1040000, 1071234, 1100000, 1100001, 1150000, 1200000};
+  const std::vector<std::uint64_t> mt = {1000000, 1013000, 1030000, 1030500, 1040000,
+                                         1071234, 1100000, 1100001, 1150000, 1200000};
   *mag_times = mt;
   std::size_t j = 0;
   for (int i = 0; i <= 20; ++i) {
@@ -100,7 +102,8 @@ TEST(Resampler, CausalLastSampleAndFreshnessFlags) {
     bool fresh = false;
     for (std::size_t i = 0; i < mt.size(); ++i) {
       if (static_cast<double>(mt[i]) <= tick_us + 1e-6) last = i;
-      if (static_cast<double>(mt[i]) <= tick_us + 1e-6 && static_cast<double>(mt[i]) > tick_us - 1e6 / 150.0 + 1e-6) fresh = true;
+      if (static_cast<double>(mt[i]) <= tick_us + 1e-6 && static_cast<double>(mt[i]) > tick_us - 1e6 / 150.0 + 1e-6)
+        fresh = true;
     }
     EXPECT_NEAR(mag_time[k], static_cast<double>(mt[last]) * 1e-6, 1e-9) << "row " << k;
     EXPECT_LE(mag_time[k] * 1e6, tick_us + 1e-3) << "never a later sample";
@@ -118,12 +121,12 @@ TEST(Resampler, FrameUnitAndLabelConversions) {
   const auto log = Read(ResamplerLog(&mt));
   const LogMap map = ParseLogMap(kTestMap, "test.yaml");
   const ImportedLog r = Resample(log, map, {});
-  EXPECT_EQ(r.rate_hz, 100.0);  // mean rate of imu_t
-  const std::size_t k = r.rows() - 1;  // last mag sample: k = 9, v = [9, 19, 109]
-  EXPECT_EQ(r.Column("mag_x")[k], 900.0);   // FLU -> FRD: (x, -y, -z), scale 100
+  EXPECT_EQ(r.rate_hz, 100.0);             // mean rate of imu_t
+  const std::size_t k = r.rows() - 1;      // last mag sample: k = 9, v = [9, 19, 109]
+  EXPECT_EQ(r.Column("mag_x")[k], 900.0);  // FLU -> FRD: (x, -y, -z), scale 100
   EXPECT_EQ(r.Column("mag_y")[k], -1900.0);
   EXPECT_EQ(r.Column("mag_z")[k], -10900.0);
-  EXPECT_EQ(r.Column("gps_vx")[k], 19.0);   // ENU -> NED: (y, x, -z)
+  EXPECT_EQ(r.Column("gps_vx")[k], 19.0);  // ENU -> NED: (y, x, -z)
   EXPECT_EQ(r.Column("gps_vy")[k], 9.0);
   EXPECT_EQ(r.Column("gps_vz")[k], -109.0);
   EXPECT_EQ(r.Column("neg")[k], -2.0 * 19.0 + 1.0);
@@ -204,27 +207,35 @@ TEST(LogMaps, ErrorsNameFileLineAndKey) {
       EXPECT_NE(std::string(e.what()).find("bad.yaml:"), std::string::npos) << e.what();
     }
   };
-  expect_error("name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f, scael: 2}]}\n", "unknown key");
-  expect_error("name: x\ngroups:\n  - {group: a, topic: t, vectors: [{names: [a,b,c], fields: [x,y,z], frame: nwu}]}\n", "nwu");
-  expect_error("name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f}, {name: c, field: g}]}\n", "twice");
+  expect_error("name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f, scael: 2}]}\n",
+               "unknown key");
+  expect_error("name: x\ngroups:\n  - {group: a, topic: t, vectors: [{names: [a,b,c], fields: [x,y,z], frame: nwu}]}\n",
+               "nwu");
+  expect_error("name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f}, {name: c, field: g}]}\n",
+               "twice");
   expect_error("name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f, sign: 2}]}\n", "sign");
   expect_error("name: x\nrate_group: imu\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f}]}\n", "imu");
   expect_error("name: [x\n", "YAML");
   // a missing required key is named at the line of the mapping that lacks it, never line 0
-  expect_error("name: x\ngroups:\n  - group: a\n    channels: [{name: c, field: f}]\n", "bad.yaml:3: groups[0].topic: missing");
-  expect_error("name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: d, field: f}]}\n  - {group: b, topic: t,\n     channels: [{name: c}]}\n",
-               "bad.yaml:5: groups[1].channels[0].field: missing");
+  expect_error("name: x\ngroups:\n  - group: a\n    channels: [{name: c, field: f}]\n",
+               "bad.yaml:3: groups[0].topic: missing");
+  expect_error(
+      "name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: d, field: f}]}\n  - {group: b, topic: t,\n     "
+      "channels: [{name: c}]}\n",
+      "bad.yaml:5: groups[1].channels[0].field: missing");
   expect_error("groups:\n  - {group: a, topic: t, channels: [{name: c, field: f}]}\n", "bad.yaml:1: name: missing");
   expect_error("name: x\n", "bad.yaml:1: groups: must be a non-empty list");
-  expect_error("name: x\ngroups:\n  - {group: a, topic: t, vectors: [{names: [a, b, c]}]}\n", "bad.yaml:3: groups[0].vectors[0].fields: missing");
+  expect_error("name: x\ngroups:\n  - {group: a, topic: t, vectors: [{names: [a, b, c]}]}\n",
+               "bad.yaml:3: groups[0].vectors[0].fields: missing");
 }
 
 // A map whose every group is optional and absent from the log: a clear error, not an empty grid.
 TEST(LogMaps, NoGroupWithDataIsAnError) {
   std::vector<std::uint64_t> mt;
   const auto log = Read(ResamplerLog(&mt));
-  const LogMap map = ParseLogMap("name: opt\ngroups:\n  - {group: a, topic: nothing_t, optional: true, channels: [{name: c, field: v}]}\n",
-                                 "opt.yaml");
+  const LogMap map = ParseLogMap(
+      "name: opt\ngroups:\n  - {group: a, topic: nothing_t, optional: true, channels: [{name: c, field: v}]}\n",
+      "opt.yaml");
   try {
     Resample(log, map, {});
     FAIL();
@@ -241,8 +252,12 @@ TEST(LogMaps, ShippedMapsParse) {
 
 TEST(LogMaps, SensorCombinedWithMagnetometerSelectsTheOldLayout) {
   ULogWriter w(0);
-  w.Format("sensor_combined:uint64_t timestamp;float[3] gyro_rad;float[3] accelerometer_m_s2;float[3] magnetometer_ga;float baro_alt_meter;");
-  w.Format("vehicle_gps_position:uint64_t timestamp;int32_t lat;int32_t lon;int32_t alt;float vel_n_m_s;float vel_e_m_s;float vel_d_m_s;uint8_t fix_type;");
+  w.Format(
+      "sensor_combined:uint64_t timestamp;float[3] gyro_rad;float[3] accelerometer_m_s2;float[3] magnetometer_ga;float "
+      "baro_alt_meter;");
+  w.Format(
+      "vehicle_gps_position:uint64_t timestamp;int32_t lat;int32_t lon;int32_t alt;float vel_n_m_s;float "
+      "vel_e_m_s;float vel_d_m_s;uint8_t fix_type;");
   w.Format("actuator_controls_0:uint64_t timestamp;float[8] control;");
   w.Subscribe(0, 1, "sensor_combined");
   w.Subscribe(0, 2, "vehicle_gps_position");
@@ -287,7 +302,8 @@ TEST(LogImportShipped, MapSelectionLabelsAndAirborneSegments) {
     EXPECT_NEAR(seg.front().from_s, c.air_from, 0.5);
     if (std::string(c.map) != "rflymad_hil") EXPECT_NEAR(seg.back().to_s, c.air_to, 1.0);  // RflyMAD ends in a crash
     const ImportedLog r = Resample(log, m, {});
-    for (const char* n : {"gyro_x", "acc_z", "mag_x", "gps_x", "gps_vz", "baro_alt", "gps_new", "mag_new", "baro_new", "airborne"})
+    for (const char* n :
+         {"gyro_x", "acc_z", "mag_x", "gps_x", "gps_vz", "baro_alt", "gps_new", "mag_new", "baro_new", "airborne"})
       EXPECT_NO_THROW(r.Column(n)) << n;
     // hover/ground: specific force z about -g, magnetic field 20..70 uT
     const std::size_t k = r.rows() / 2;
@@ -303,7 +319,8 @@ TEST(LogImportShipped, RflyMadFaultLabelOnsets) {
   const auto maps = ReadLogMapDir(MapsDir());
   // onsets: first rfly_ctrl_lxl sample with id == 123450, t_log s (independent struct-only Python
   // script; they agree with ../shared/data/README.md to 1 ms)
-  const std::pair<const char*, double> onsets[] = {{"TestCase_1_2000000000.ulg", 19.143935}, {"TestCase_4_2000000003.ulg", 19.14636}};
+  const std::pair<const char*, double> onsets[] = {{"TestCase_1_2000000000.ulg", 19.143935},
+                                                   {"TestCase_4_2000000003.ulg", 19.14636}};
   for (const auto& [f, onset] : onsets) {
     SCOPED_TRACE(f);
     const auto log = ReadLog(DataDir() + "/rflymad-hil/" + f, maps);

@@ -2,11 +2,11 @@
 // message type, and every corrupt-input path.
 #include "logs/ulog.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+
+#include <gtest/gtest.h>
 
 #include "tests/logs/ulog_writer.h"
 #include "tests/shipped_data.h"
@@ -50,15 +50,94 @@ struct LogRef {
 };
 const std::vector<LogRef>& Refs() {
   static const std::vector<LogRef> r = {
-    {"px4/sample_log_small.ulg", 20309082, 72u, 14604u, 3u, {{"sensor_combined", 1298u, 20326716uLL, 26822868uLL}, {"vehicle_magnetometer", 319u, 20310847uLL, 26810846uLL}, {"vehicle_gps_position", 32u, 20471648uLL, 26658637uLL}, {"actuator_outputs", 65u, 20305329uLL, 26727997uLL}}},
-    {"px4/sample_px4_events.ulg", 1710773350346000, 84u, 29480u, 18u, {{"sensor_combined", 7783u, 1710773350354000uLL, 1710773381482000uLL}, {"vehicle_magnetometer", 459u, 1710773350318000uLL, 1710773381462000uLL}, {"vehicle_gps_position", 583u, 1710773351206000uLL, 1710773381470000uLL}, {"actuator_outputs", 313u, 1710773350354000uLL, 1710773381454000uLL}}},
-    {"rflymad-hil/TestCase_1_2000000000.ulg", 38915000, 76u, 53059u, 8u, {{"sensor_combined", 4950u, 39124327uLL, 61449099uLL}, {"vehicle_magnetometer", 983u, 39120979uLL, 61433166uLL}, {"vehicle_gps_position", 222u, 39036441uLL, 61392469uLL}, {"rfly_ctrl_lxl", 222u, 39108808uLL, 61386622uLL}, {"actuator_outputs", 4948u, 39128293uLL, 61449208uLL}}},
-    {"rflymad-hil/TestCase_2_2000000001.ulg", 35146538, 76u, 54088u, 7u, {{"sensor_combined", 5060u, 35371506uLL, 57648768uLL}, {"vehicle_magnetometer", 982u, 35368462uLL, 57645804uLL}, {"vehicle_gps_position", 223u, 35287496uLL, 57584538uLL}, {"rfly_ctrl_lxl", 221u, 35449197uLL, 57635511uLL}, {"actuator_outputs", 5063u, 35371605uLL, 57652832uLL}}},
-    {"rflymad-hil/TestCase_3_2000000002.ulg", 35275194, 76u, 55341u, 7u, {{"sensor_combined", 5204u, 35497074uLL, 57777796uLL}, {"vehicle_magnetometer", 987u, 35482188uLL, 57763455uLL}, {"vehicle_gps_position", 222u, 35477724uLL, 57773853uLL}, {"rfly_ctrl_lxl", 221u, 35473360uLL, 57743431uLL}, {"actuator_outputs", 5203u, 35497173uLL, 57777895uLL}}},
-    {"rflymad-hil/TestCase_4_2000000003.ulg", 35224342, 77u, 53639u, 8u, {{"sensor_combined", 5007u, 35443289uLL, 57759559uLL}, {"vehicle_magnetometer", 988u, 35432683uLL, 57752274uLL}, {"vehicle_gps_position", 222u, 35421287uLL, 57723476uLL}, {"rfly_ctrl_lxl", 222u, 35423619uLL, 57700963uLL}, {"actuator_outputs", 5008u, 35443389uLL, 57759665uLL}}},
-    {"rflymad-hil/TestCase_5_2000000004.ulg", 34965546, 77u, 53144u, 8u, {{"sensor_combined", 4953u, 35202268uLL, 57515332uLL}, {"vehicle_magnetometer", 992u, 35195614uLL, 57495840uLL}, {"vehicle_gps_position", 221u, 35181753uLL, 57482537uLL}, {"rfly_ctrl_lxl", 222u, 35173191uLL, 57452014uLL}, {"actuator_outputs", 4953u, 35202368uLL, 57515430uLL}}},
-    {"rflymad-hil/TestCase_6_2000000005.ulg", 35355587, 77u, 54337u, 6u, {{"sensor_combined", 5087u, 35580060uLL, 57921009uLL}, {"vehicle_magnetometer", 987u, 35561432uLL, 57909580uLL}, {"vehicle_gps_position", 223u, 35572023uLL, 57913030uLL}, {"rfly_ctrl_lxl", 222u, 35555819uLL, 57839606uLL}, {"actuator_outputs", 5083u, 35580159uLL, 57921115uLL}}},
-    {"rflymad-hil/TestCase_7_2000000006.ulg", 35461811, 76u, 53092u, 7u, {{"sensor_combined", 4959u, 35682569uLL, 57863374uLL}, {"vehicle_magnetometer", 983u, 35679318uLL, 57855108uLL}, {"vehicle_gps_position", 221u, 35618403uLL, 57846694uLL}, {"rfly_ctrl_lxl", 221u, 35664365uLL, 57845290uLL}, {"actuator_outputs", 4958u, 35682675uLL, 57863475uLL}}},
+      {"px4/sample_log_small.ulg",
+       20309082,
+       72u,
+       14604u,
+       3u,
+       {{"sensor_combined", 1298u, 20326716uLL, 26822868uLL},
+        {"vehicle_magnetometer", 319u, 20310847uLL, 26810846uLL},
+        {"vehicle_gps_position", 32u, 20471648uLL, 26658637uLL},
+        {"actuator_outputs", 65u, 20305329uLL, 26727997uLL}}},
+      {"px4/sample_px4_events.ulg",
+       1710773350346000,
+       84u,
+       29480u,
+       18u,
+       {{"sensor_combined", 7783u, 1710773350354000uLL, 1710773381482000uLL},
+        {"vehicle_magnetometer", 459u, 1710773350318000uLL, 1710773381462000uLL},
+        {"vehicle_gps_position", 583u, 1710773351206000uLL, 1710773381470000uLL},
+        {"actuator_outputs", 313u, 1710773350354000uLL, 1710773381454000uLL}}},
+      {"rflymad-hil/TestCase_1_2000000000.ulg",
+       38915000,
+       76u,
+       53059u,
+       8u,
+       {{"sensor_combined", 4950u, 39124327uLL, 61449099uLL},
+        {"vehicle_magnetometer", 983u, 39120979uLL, 61433166uLL},
+        {"vehicle_gps_position", 222u, 39036441uLL, 61392469uLL},
+        {"rfly_ctrl_lxl", 222u, 39108808uLL, 61386622uLL},
+        {"actuator_outputs", 4948u, 39128293uLL, 61449208uLL}}},
+      {"rflymad-hil/TestCase_2_2000000001.ulg",
+       35146538,
+       76u,
+       54088u,
+       7u,
+       {{"sensor_combined", 5060u, 35371506uLL, 57648768uLL},
+        {"vehicle_magnetometer", 982u, 35368462uLL, 57645804uLL},
+        {"vehicle_gps_position", 223u, 35287496uLL, 57584538uLL},
+        {"rfly_ctrl_lxl", 221u, 35449197uLL, 57635511uLL},
+        {"actuator_outputs", 5063u, 35371605uLL, 57652832uLL}}},
+      {"rflymad-hil/TestCase_3_2000000002.ulg",
+       35275194,
+       76u,
+       55341u,
+       7u,
+       {{"sensor_combined", 5204u, 35497074uLL, 57777796uLL},
+        {"vehicle_magnetometer", 987u, 35482188uLL, 57763455uLL},
+        {"vehicle_gps_position", 222u, 35477724uLL, 57773853uLL},
+        {"rfly_ctrl_lxl", 221u, 35473360uLL, 57743431uLL},
+        {"actuator_outputs", 5203u, 35497173uLL, 57777895uLL}}},
+      {"rflymad-hil/TestCase_4_2000000003.ulg",
+       35224342,
+       77u,
+       53639u,
+       8u,
+       {{"sensor_combined", 5007u, 35443289uLL, 57759559uLL},
+        {"vehicle_magnetometer", 988u, 35432683uLL, 57752274uLL},
+        {"vehicle_gps_position", 222u, 35421287uLL, 57723476uLL},
+        {"rfly_ctrl_lxl", 222u, 35423619uLL, 57700963uLL},
+        {"actuator_outputs", 5008u, 35443389uLL, 57759665uLL}}},
+      {"rflymad-hil/TestCase_5_2000000004.ulg",
+       34965546,
+       77u,
+       53144u,
+       8u,
+       {{"sensor_combined", 4953u, 35202268uLL, 57515332uLL},
+        {"vehicle_magnetometer", 992u, 35195614uLL, 57495840uLL},
+        {"vehicle_gps_position", 221u, 35181753uLL, 57482537uLL},
+        {"rfly_ctrl_lxl", 222u, 35173191uLL, 57452014uLL},
+        {"actuator_outputs", 4953u, 35202368uLL, 57515430uLL}}},
+      {"rflymad-hil/TestCase_6_2000000005.ulg",
+       35355587,
+       77u,
+       54337u,
+       6u,
+       {{"sensor_combined", 5087u, 35580060uLL, 57921009uLL},
+        {"vehicle_magnetometer", 987u, 35561432uLL, 57909580uLL},
+        {"vehicle_gps_position", 223u, 35572023uLL, 57913030uLL},
+        {"rfly_ctrl_lxl", 222u, 35555819uLL, 57839606uLL},
+        {"actuator_outputs", 5083u, 35580159uLL, 57921115uLL}}},
+      {"rflymad-hil/TestCase_7_2000000006.ulg",
+       35461811,
+       76u,
+       53092u,
+       7u,
+       {{"sensor_combined", 4959u, 35682569uLL, 57863374uLL},
+        {"vehicle_magnetometer", 983u, 35679318uLL, 57855108uLL},
+        {"vehicle_gps_position", 221u, 35618403uLL, 57846694uLL},
+        {"rfly_ctrl_lxl", 221u, 35664365uLL, 57845290uLL},
+        {"actuator_outputs", 4958u, 35682675uLL, 57863475uLL}}},
   };
   return r;
 }
@@ -89,7 +168,8 @@ TEST(ULogShipped, CountsAndTimestampsMatchIndependentValues) {
 TEST(ULogShipped, FlattenedFieldsOfKnownTopics) {
   const std::string path = DataDir() + "/rflymad-hil/TestCase_1_2000000000.ulg";
   if (!fs::exists(path)) GTEST_SKIP() << "no shipped logs: " << path << " is absent";
-  const auto c = ulog::CollectULogTopics(path, [](const std::string& t, std::uint8_t) { return t == "sensor_combined"; });
+  const auto c =
+      ulog::CollectULogTopics(path, [](const std::string& t, std::uint8_t) { return t == "sensor_combined"; });
   const auto* sc = Topic(c, "sensor_combined");
   ASSERT_NE(sc, nullptr);
   const auto& f = *sc->sub.format;
@@ -105,7 +185,8 @@ TEST(ULogShipped, FlattenedFieldsOfKnownTopics) {
   ASSERT_EQ(s->rows(), 4950u);
   // hover (samples 1500..3500, about 6..16 s): mean specific force z about -g
   double az = 0;
-  for (std::size_t i = 1500; i < 3500; ++i) az += s->at(i, static_cast<std::size_t>(s->FieldIndex("accelerometer_m_s2[2]")));
+  for (std::size_t i = 1500; i < 3500; ++i)
+    az += s->at(i, static_cast<std::size_t>(s->FieldIndex("accelerometer_m_s2[2]")));
   EXPECT_NEAR(az / 2000.0, -9.8, 0.3);
   // a parameter change during the log has a time
   bool changed = false;
@@ -130,13 +211,13 @@ ULogWriter Synthetic() {
   w.Subscribe(1, 4, "demo");
   for (int i = 0; i < 10; ++i) {
     Pack p;
-    p(std::uint64_t(5000000 + 10000 * i))(1.0f * i)(2.0f)(std::uint16_t{0})(3.0f)(4.0f)(std::uint16_t{0})(std::int16_t(-i))(
-        std::uint8_t(i % 2));
+    p(std::uint64_t(5000000 + 10000 * i))(1.0f * i)(2.0f)(std::uint16_t{0})(3.0f)(4.0f)(std::uint16_t{0})(
+        std::int16_t(-i))(std::uint8_t(i % 2));
     w.Data(3, p.b);  // 31 bytes: trailing padding omitted
     if (i % 2 == 0) {
       Pack q;
-      q(std::uint64_t(5000000 + 10000 * i + 1))(10.0f)(20.0f)(std::uint16_t{0})(30.0f)(40.0f)(std::uint16_t{0})(std::int16_t(7))(
-          std::uint8_t(1))
+      q(std::uint64_t(5000000 + 10000 * i + 1))(10.0f)(20.0f)(std::uint16_t{0})(30.0f)(40.0f)(std::uint16_t{0})(
+          std::int16_t(7))(std::uint8_t(1))
           .Pad(3);
       w.Data(4, q.b);  // full 34 bytes
     }
@@ -182,7 +263,8 @@ TEST(ULogSynthetic, EveryMessageType) {
   ASSERT_TRUE(d0 && d1);
   EXPECT_EQ(d0->rows(), 10u);
   EXPECT_EQ(d1->rows(), 5u);
-  const std::vector<std::string> names = {"timestamp", "p[0].xy[0]", "p[0].xy[1]", "p[1].xy[0]", "p[1].xy[1]", "k", "ok"};
+  const std::vector<std::string> names = {"timestamp",  "p[0].xy[0]", "p[0].xy[1]", "p[1].xy[0]",
+                                          "p[1].xy[1]", "k",          "ok"};
   EXPECT_EQ(d0->fields, names);
   EXPECT_EQ(d0->at(7, 1), 7.0);
   EXPECT_EQ(d0->at(7, 4), 4.0);
@@ -264,7 +346,8 @@ TEST(ULogCorrupt, CutRealLogAtManyOffsets) {
   const auto full = Slurp(path);
   std::uint64_t prev = 0;
   for (std::size_t n = 100000; n < full.size(); n += 37111) {
-    const auto c = Collect(std::vector<std::uint8_t>(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(n)), false);
+    const auto c =
+        Collect(std::vector<std::uint8_t>(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(n)), false);
     EXPECT_GE(c.summary.data_messages, prev);
     prev = c.summary.data_messages;
     EXPECT_LE(c.summary.skipped.size(), 1u);
@@ -281,8 +364,8 @@ TEST(ULogCorrupt, ZeroedBlockIsSkippedAndReadingResumesAtSync) {
   const auto c = Collect(b, false);
   ASSERT_GE(c.summary.skipped.size(), 1u);
   const auto& s = c.summary.skipped.front();
-  EXPECT_LE(s.offset, at + 4096);          // a message straddling the block start may still be valid
-  EXPECT_GE(s.offset + 70000, at);          // ... but no message starts more than 64 kB before it
+  EXPECT_LE(s.offset, at + 4096);   // a message straddling the block start may still be valid
+  EXPECT_GE(s.offset + 70000, at);  // ... but no message starts more than 64 kB before it
   EXPECT_GE(s.offset + s.bytes, at + 4096);
   EXPECT_LT(s.bytes, 200000u);  // syncs are about 50 kB apart
   EXPECT_NE(s.reason.find("sync"), std::string::npos) << s.reason;
@@ -313,7 +396,8 @@ TEST(ULogCorrupt, BadSizeAndNonLetterTypeResync) {
   bad2[target + 2] = 0x07;  // non-letter type
   const auto c2 = Collect(bad2);
   ASSERT_FALSE(c2.summary.skipped.empty());
-  EXPECT_NE(c2.summary.skipped[0].reason.find("invalid message type 0x7"), std::string::npos) << c2.summary.skipped[0].reason;
+  EXPECT_NE(c2.summary.skipped[0].reason.find("invalid message type 0x7"), std::string::npos)
+      << c2.summary.skipped[0].reason;
 }
 
 TEST(ULogCorrupt, UnknownLetterTypeIsSkippedByItsSize) {

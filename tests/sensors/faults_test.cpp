@@ -1,14 +1,15 @@
 // The fault injector on known signals: every fault type, labels, onset/end exact to the tick,
 // several faults at once, fractions of the reference maximum, twin runs, bad entries.
 
-#include <gtest/gtest.h>
+#include "sensors/faults.h"
 
 #include <cmath>
 #include <functional>
 #include <limits>
 
+#include <gtest/gtest.h>
+
 #include "sensors/errors.h"
-#include "sensors/faults.h"
 #include "sensors/suite.h"
 
 namespace helisim::sensors {
@@ -31,7 +32,8 @@ RunOut RunInjector(const std::vector<FaultSpec>& faults, long n, uint64_t seed =
   RunOut run;
   for (long k = 0; k < n; ++k) {
     Readings r;
-    for (int c = 0; c < kNumChannels; ++c) r.value[c] = Signal(c, k - k % (GroupOf(static_cast<Channel>(c)) == kGroupGps ? 10 : 1));
+    for (int c = 0; c < kNumChannels; ++c)
+      r.value[c] = Signal(c, k - k % (GroupOf(static_cast<Channel>(c)) == kGroupGps ? 10 : 1));
     for (int g = 0; g < kNumGroups; ++g) r.fresh[g] = g == kGroupGps ? (k % 10 == 0) : true;
     std::array<uint8_t, kNumChannels> lab;
     lab.fill(7);
@@ -43,7 +45,8 @@ RunOut RunInjector(const std::vector<FaultSpec>& faults, long n, uint64_t seed =
   return run;
 }
 
-FaultSpec Fault(const std::string& target, FaultType type, double start, double duration = std::numeric_limits<double>::infinity()) {
+FaultSpec Fault(const std::string& target, FaultType type, double start,
+                double duration = std::numeric_limits<double>::infinity()) {
   FaultSpec f;
   f.target = target;
   f.type = type;
@@ -178,8 +181,8 @@ TEST(FaultTest, SpikesAtTheirRateAndSize) {
 
 TEST(FaultTest, IntermittentDropsFreshSamplesAndHoldsTheValue) {
   FaultSpec f = Fault("gyro", FaultType::kIntermittent, 1.0, 200.0);
-  f.rate = 1.0;               // dropouts per s
-  f.dropout_duration = 0.2;   // 20 ticks each
+  f.rate = 1.0;              // dropouts per s
+  f.dropout_duration = 0.2;  // 20 ticks each
   const long n = 20100;
   const RunOut run = RunInjector({f}, n);
   long dropped = 0, episodes = 0;

@@ -1,18 +1,18 @@
 // The shared channel layout: names, units, groups and target resolution.
 
-#include <gtest/gtest.h>
+#include "sensors/measurement.h"
 
 #include <set>
 #include <string>
 
-#include "sensors/measurement.h"
+#include <gtest/gtest.h>
 
 namespace helisim::sensors {
 namespace {
 
 TEST(MeasurementTest, NamesAreTheLogColumnsAndRoundTrip) {
-  const char* expected[] = {"gyro_x", "gyro_y", "gyro_z", "acc_x", "acc_y", "acc_z", "mag_x", "mag_y", "mag_z",
-                            "gps_x", "gps_y", "gps_z", "gps_vx", "gps_vy", "gps_vz", "sonar", "rpm", "baro_alt"};
+  const char* expected[] = {"gyro_x", "gyro_y", "gyro_z", "acc_x",  "acc_y",  "acc_z",  "mag_x", "mag_y", "mag_z",
+                            "gps_x",  "gps_y",  "gps_z",  "gps_vx", "gps_vy", "gps_vz", "sonar", "rpm",   "baro_alt"};
   ASSERT_EQ(kNumChannels, 18);
   for (int c = 0; c < kNumChannels; ++c) {
     const auto ch = static_cast<Channel>(c);

@@ -2,12 +2,13 @@
 // (noise density and bias instability), Gauss-Markov and random-walk discretization, the
 // deterministic terms (scale factor, offsets, resolution, saturation), state save/restore.
 
-#include <gtest/gtest.h>
+#include "sensors/noise.h"
 
 #include <cmath>
 #include <vector>
 
-#include "sensors/noise.h"
+#include <gtest/gtest.h>
+
 #include "sensors/suite.h"
 
 namespace helisim::sensors {

@@ -1,11 +1,11 @@
 #include "sensors/rng.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace helisim {
 namespace {
@@ -150,7 +150,10 @@ TEST(Rng, NormalMomentsAndDistribution) {
     for (size_t k = 0; k < cuts.size(); ++k) below[k] += z < cuts[k];
     tail3 += std::abs(z) > 3.0;
   }
-  m1 /= n; m2 /= n; m3 /= n; m4 /= n;
+  m1 /= n;
+  m2 /= n;
+  m3 /= n;
+  m4 /= n;
   // standard errors: mean 1e-3, var 1.4e-3, skew 2.4e-3, kurtosis 4.9e-3: bounds at ~6 sigma
   EXPECT_NEAR(m1, 0.0, 0.006);
   EXPECT_NEAR(m2, 1.0, 0.009);
@@ -158,8 +161,7 @@ TEST(Rng, NormalMomentsAndDistribution) {
   EXPECT_NEAR(m4, 3.0, 0.05);
   for (size_t k = 0; k < cuts.size(); ++k) {
     const double p = NormalCdf(cuts[k]);
-    EXPECT_NEAR(static_cast<double>(below[k]) / n, p, 6 * std::sqrt(p * (1 - p) / n) + 1e-6)
-        << "cut " << cuts[k];
+    EXPECT_NEAR(static_cast<double>(below[k]) / n, p, 6 * std::sqrt(p * (1 - p) / n) + 1e-6) << "cut " << cuts[k];
   }
   const double p3 = 2 * NormalCdf(-3.0);
   EXPECT_NEAR(static_cast<double>(tail3) / n, p3, 6 * std::sqrt(p3 / n));
@@ -174,8 +176,7 @@ TEST(PortableLog, MatchesLibmToAnUlp) {
   double worst = 0;
   for (int i = 0; i < 200000; ++i) {
     // log-uniform over [1e-300, 1e300] and dense near 1
-    const double x = (i % 2 == 0) ? std::pow(10.0, rng.Uniform(-300.0, 300.0))
-                                  : 1.0 + rng.Uniform(-0.3, 0.3);
+    const double x = (i % 2 == 0) ? std::pow(10.0, rng.Uniform(-300.0, 300.0)) : 1.0 + rng.Uniform(-0.3, 0.3);
     const double ref = std::log(x);
     const double err = std::abs(PortableLog(x) - ref);
     const double ulp = std::nextafter(std::abs(ref), 1e308) - std::abs(ref);

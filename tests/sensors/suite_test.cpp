@@ -2,15 +2,16 @@
 // rotation, lever arms, GPS latency and error correlation, sonar over analytic terrain, multi-rate
 // sampling, channel independence, validation, checkpoints.
 
-#include <gtest/gtest.h>
+#include "sensors/suite.h"
 
 #include <cmath>
 #include <optional>
 
+#include <gtest/gtest.h>
+
 #include "dynamics/trim.h"
 #include "dynamics/vehicle.h"
 #include "sensors/errors.h"
-#include "sensors/suite.h"
 
 namespace helisim::sensors {
 namespace {

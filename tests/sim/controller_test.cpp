@@ -1,11 +1,13 @@
 // Controller: the Riccati solver on a case with a known answer, and the closed loop on the
 // nonlinear model: hover held in moderate turbulence, every 3211 flown inside the safety limits.
-#include <gtest/gtest.h>
+#include "sim/controller.h"
 
-#include <Eigen/Dense>
 #include <cmath>
 
-#include "sim/controller.h"
+#include <Eigen/Dense>
+
+#include <gtest/gtest.h>
+
 #include "sim/run.h"
 #include "sim/scenario.h"
 
@@ -42,8 +44,8 @@ TEST(Dare, MatrixCaseSatisfiesTheRiccatiEquation) {
   B << 0, 0.1, 0.05;
   const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(3, 3), R = Eigen::MatrixXd::Identity(1, 1) * 0.5;
   const Eigen::MatrixXd P = SolveDare(A, B, Q, R);
-  const Eigen::MatrixXd res =
-      A.transpose() * P * A - P - A.transpose() * P * B * (R + B.transpose() * P * B).inverse() * B.transpose() * P * A + Q;
+  const Eigen::MatrixXd res = A.transpose() * P * A - P -
+                              A.transpose() * P * B * (R + B.transpose() * P * B).inverse() * B.transpose() * P * A + Q;
   EXPECT_LT(res.norm(), 1e-9 * P.norm());
   const Eigen::MatrixXd K = (R + B.transpose() * P * B).inverse() * B.transpose() * P * A;
   EXPECT_LT((A - B * K).eigenvalues().cwiseAbs().maxCoeff(), 1.0);

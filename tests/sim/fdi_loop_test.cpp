@@ -2,8 +2,6 @@
 // thresholds (scenarios/banks/, made by scripts/make_banks.sh from flights with seeds 1-2 and 11-30),
 // faults starting during the pedal 3211, navigation on the truth so the loop does not react, seeds
 // never used for identification or calibration.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,13 +9,15 @@
 #include <set>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "fdi/io/threshold_io.h"
 #include "sensors/measurement.h"
-#include "tests/sim/fdi_scenario.h"
 #include "sim/errors.h"
 #include "sim/log.h"
 #include "sim/run.h"
 #include "sim/scenario.h"
+#include "tests/sim/fdi_scenario.h"
 
 namespace helisim::sim {
 namespace {
@@ -43,7 +43,7 @@ int OtherAlarms(const RunResult& r, const std::string& own, double t0, double t1
 
 struct Case {
   const char* name;
-  const char* spec;           // the fault's keys after channel and start
+  const char* spec;            // the fault's keys after channel and start
   std::set<std::string> miss;  // channels where this fault is known to go undetected (see below)
 };
 
@@ -117,8 +117,6 @@ TEST(FdiLoop, FaultOutsideTheEnvelopeIsConfirmedAfterReentry) {
   EXPECT_TRUE(r.faults[0].detected);
   EXPECT_NEAR(r.faults[0].detection_time_s, confirmation - 36.0, 1e-9) << "the warning alone is not a detection";
 }
-
-
 
 // Thresholds calibrated at 1 false alarm per hour (seeds 11-30): on fault-free flights with other
 // seeds the alarms stay within what that rate allows (24 residuals, Poisson 99.9% bound).

@@ -20,8 +20,8 @@ inline std::string TempPath(const std::string& name) {
 
 /// 60 s hover with one 3211 per channel (the pedal one at 40-42.8 s), moderate turbulence.
 inline std::string ScenarioText(const std::string& faults, uint64_t seed, const std::string& extra_fdi = "",
-                         const std::string& nav = "truth", const std::string& lat_amplitude = "0.004",
-                         double lat_start = 20) {
+                                const std::string& nav = "truth", const std::string& lat_amplitude = "0.004",
+                                double lat_start = 20) {
   char lat[160];
   std::snprintf(lat, sizeof(lat), "  - {type: \"3211\", channel: lat, start: %g, amplitude: %s, unit_time: 0.3}\n",
                 lat_start, lat_amplitude.c_str());
@@ -33,8 +33,9 @@ inline std::string ScenarioText(const std::string& faults, uint64_t seed, const 
          std::string(lat) +
          "  - {type: \"3211\", channel: lon, start: 30, amplitude: 0.004, unit_time: 0.3}\n"
          "  - {type: \"3211\", channel: ped, start: 40, amplitude: 0.030, unit_time: 0.4}\n"
-         "navigation: {source: " + nav + "}\n" + (faults.empty() ? "" : "faults:\n" + faults) +
-         "fdi:\n  bank: " + kSrc + "/scenarios/banks/okid.yaml\n  thresholds: " + kSrc +
+         "navigation: {source: " +
+         nav + "}\n" + (faults.empty() ? "" : "faults:\n" + faults) + "fdi:\n  bank: " + kSrc +
+         "/scenarios/banks/okid.yaml\n  thresholds: " + kSrc +
          "/scenarios/banks/okid.thresholds.yaml\n  collapse_window: 1.0\n" + extra_fdi;
 }
 

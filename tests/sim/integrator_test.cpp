@@ -1,12 +1,13 @@
 // SUNDIALS wrapper: accuracy on a system with a known solution and piecewise-constant inputs,
 // ticks reached exactly, no step crossing a tick, restarts counted, failures reported as results.
-#include <gtest/gtest.h>
+#include "sim/integrator.h"
+
+#include <cmath>
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
-#include <cmath>
 
-#include "sim/integrator.h"
+#include <gtest/gtest.h>
 
 using namespace helisim::sim;
 
@@ -80,9 +81,9 @@ Outcome Fly(IntegratorMethod method, double rtol, long ticks = 200, double dt = 
 }  // namespace
 
 TEST(Integrator, EveryMethodMatchesTheExactSolutionAcrossInputChanges) {
-  for (IntegratorMethod m : {IntegratorMethod::kArkodeErk, IntegratorMethod::kArkodeErkFixed,
-                             IntegratorMethod::kArkodeDirk, IntegratorMethod::kCvodeBdf,
-                             IntegratorMethod::kCvodeAdams}) {
+  for (IntegratorMethod m :
+       {IntegratorMethod::kArkodeErk, IntegratorMethod::kArkodeErkFixed, IntegratorMethod::kArkodeDirk,
+        IntegratorMethod::kCvodeBdf, IntegratorMethod::kCvodeAdams}) {
     const Outcome o = Fly(m, 1e-8);
     // state magnitude is O(1): an error of 1e-5 means the tolerance was respected. ARKODE's DIRK
     // (default SDIRK 5(3)4, dense Newton) keeps an error near 1e-3 on this lightly damped 20 rad/s
@@ -110,8 +111,6 @@ TEST(Integrator, MultistepPaysForEveryRestartOneStepDoesNot) {
   EXPECT_LT(2 * erk.stats.steps, bdf.stats.steps);
   EXPECT_LT(erk.stats.steps, adams.stats.steps);
 }
-
-
 
 TEST(Integrator, FixedStepSplitsTheTickEvenly) {
   const Outcome o = Fly(IntegratorMethod::kArkodeErkFixed, 1e-6, 50, 0.01);

@@ -1,11 +1,11 @@
 // The loop with sensors, faults, navigation and the world: twin runs, fault labels and events,
 // take-off and landing, collision, and flying on the navigation filter as well as on the truth.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "sensors/measurement.h"
 #include "sim/errors.h"
@@ -56,8 +56,10 @@ TEST(Loop, TwinRunsAreIdenticalBeforeTheOnsetAndDifferOnlyInTheFaultyChannelAtIt
     const auto& x = a.Column(name);
     const auto& y = b.Column(name);
     EXPECT_EQ(0, std::memcmp(x.data(), y.data(), onset * sizeof(double))) << name << " before the onset";
-    if (name == "gyro_z") EXPECT_DOUBLE_EQ(y[onset] - x[onset], 0.05);
-    else EXPECT_EQ(x[onset], y[onset]) << name << " at the onset";
+    if (name == "gyro_z")
+      EXPECT_DOUBLE_EQ(y[onset] - x[onset], 0.05);
+    else
+      EXPECT_EQ(x[onset], y[onset]) << name << " at the onset";
   }
   const auto& label = b.Column("fault_gyro_z");
   EXPECT_EQ(label[onset - 1], 0.0);
@@ -105,9 +107,9 @@ TEST(Loop, TakeOffFromTheGroundHoverAndLandAgain) {
   ASSERT_EQ(r.status, RunStatus::kCompleted) << r.status_reason;
   const auto& z = log.Column("pos_z");
   const double skid = s.vehicle.skid_height;
-  EXPECT_NEAR(z.front(), -skid, 0.01);             // resting on the skids
-  EXPECT_NEAR(z[1150], -3.0, 0.3);                 // hovering at 3 m before the descent
-  EXPECT_NEAR(z.back(), -skid, 0.02);              // back on the skids
+  EXPECT_NEAR(z.front(), -skid, 0.01);  // resting on the skids
+  EXPECT_NEAR(z[1150], -3.0, 0.3);      // hovering at 3 m before the descent
+  EXPECT_NEAR(z.back(), -skid, 0.02);   // back on the skids
   bool liftoff = false, touchdown_after = false;
   for (const auto& e : r.events) {
     if (e.kind == "liftoff") liftoff = true;
@@ -159,7 +161,9 @@ TEST(Loop, BadFaultAndSensorEntriesFailWithTheLoadersMessage) {
   msg = ErrorOf(head + "faults:\n  - {channel: gyro, type: drift, start: 1, offset: 0.5, fraction: true}\n");
   EXPECT_NE(msg.find("needs reference_max"), std::string::npos) << msg;
   msg = ErrorOf(head + "faults:\n  - {channel: gps_x, type: drift, start: 1, factor: 0.5}\n");
-  EXPECT_NE(msg.find("faults[0].factor = '0.5': not a key of a drift fault (its keys: offset, rate)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("faults[0].factor = '0.5': not a key of a drift fault (its keys: offset, rate)"),
+            std::string::npos)
+      << msg;
   msg = ErrorOf(head + "sensors:\n  gps: {rate_hz: 7}\n");
   EXPECT_NE(msg.find("sensors"), std::string::npos) << msg;
   EXPECT_NE(msg.find("gps.rate_hz"), std::string::npos) << msg;
@@ -168,7 +172,8 @@ TEST(Loop, BadFaultAndSensorEntriesFailWithTheLoadersMessage) {
 }
 
 TEST(Loop, FractionOfTheReferenceMaximumSizesTheFault) {
-  const Scenario s = Default(10.0, {{"faults", "[{channel: acc_x, type: drift, start: 5, offset: 0.5, fraction: true, reference_max: 2.0}]"}});
+  const Scenario s = Default(
+      10.0, {{"faults", "[{channel: acc_x, type: drift, start: 5, offset: 0.5, fraction: true, reference_max: 2.0}]"}});
   const Scenario c = Default(10.0);
   MemoryLog a, b;
   Fly(s, &a);

@@ -1,9 +1,9 @@
 // Manoeuvre shapes: the 3211 and the doublet exact to the tick, the sweep's frequency and tapers.
-#include <gtest/gtest.h>
+#include "sim/manoeuvre.h"
 
 #include <cmath>
 
-#include "sim/manoeuvre.h"
+#include <gtest/gtest.h>
 
 using namespace helisim::sim;
 
@@ -21,9 +21,12 @@ TEST(Manoeuvre, The3211IsThreeTwoOneOneUnitsLongWithAlternatingSigns) {
   int sign_changes = 0;
   for (long k = 0; k < 1500; ++k) {
     const double v = m.Offset(static_cast<double>(k) * dt);
-    if (v > 0) ++plus;
-    else if (v < 0) ++minus;
-    else ++zero;
+    if (v > 0)
+      ++plus;
+    else if (v < 0)
+      ++minus;
+    else
+      ++zero;
     if (v != 0 && prev != 0 && (v > 0) != (prev > 0)) ++sign_changes;
     if (v != 0) prev = v;
     EXPECT_TRUE(v == 0.0 || std::abs(v) == 0.02);
@@ -31,11 +34,11 @@ TEST(Manoeuvre, The3211IsThreeTwoOneOneUnitsLongWithAlternatingSigns) {
   EXPECT_EQ(plus, 90 + 30);   // 3 dt + 1 dt at 30 ticks each
   EXPECT_EQ(minus, 60 + 30);  // 2 dt + 1 dt
   EXPECT_EQ(sign_changes, 3);
-  EXPECT_EQ(m.Offset(10.0), 0.02);          // onset exactly on its tick
-  EXPECT_EQ(m.Offset(10.0 + 0.9), -0.02);   // 3 dt later: the first negative tick
+  EXPECT_EQ(m.Offset(10.0), 0.02);         // onset exactly on its tick
+  EXPECT_EQ(m.Offset(10.0 + 0.9), -0.02);  // 3 dt later: the first negative tick
   EXPECT_EQ(m.Offset(10.0 + 1.5), 0.02);
   EXPECT_EQ(m.Offset(10.0 + 1.8), -0.02);
-  EXPECT_EQ(m.Offset(12.1), 0.0);           // over after 7 dt
+  EXPECT_EQ(m.Offset(12.1), 0.0);  // over after 7 dt
   EXPECT_EQ(m.Offset(9.99), 0.0);
 }
 

@@ -2,15 +2,17 @@
 // simulated here with helisim::Rng (white noise, constant biases), and the filter checked for
 // accuracy, bias estimation, NEES consistency, GPS outage and outlier handling, latency
 // compensation, the sonar's tilt model, self-initialization and checkpointing.
-#include <gtest/gtest.h>
+#include "sim/navigation.h"
 
-#include <Eigen/Dense>
 #include <cmath>
 #include <functional>
 #include <string>
 
+#include <Eigen/Dense>
+
+#include <gtest/gtest.h>
+
 #include "sensors/rng.h"
-#include "sim/navigation.h"
 
 using namespace helisim::sim;
 using Vec3 = Eigen::Vector3d;
@@ -84,12 +86,12 @@ Truth TiltedStatic(double) {
 /// Sensor noise and the layout of the simulated sensors (truth side).
 struct SensorSetup {
   double gyro_nd = 3.39e-4, acc_nd = 4e-3;  // densities as in NavParams defaults
-  Vec3 b_g{0.005, -0.004, 0.003};            // rad/s, constant gyro bias (about 0.3 deg/s)
-  Vec3 b_a{0.10, -0.08, 0.15};               // m/s^2, constant accelerometer bias
+  Vec3 b_g{0.005, -0.004, 0.003};           // rad/s, constant gyro bias (about 0.3 deg/s)
+  Vec3 b_a{0.10, -0.08, 0.15};              // m/s^2, constant accelerometer bias
   double gps_sigma_ne = 0.05, gps_sigma_d = 0.10, gps_vel_ne = 0.05, gps_vel_d = 0.10;
   Vec3 r_gps_B{0.1, 0.05, -0.3};
-  int gps_every = 10;      // ticks (10 Hz)
-  int gps_delay = 0;       // ticks of latency
+  int gps_every = 10;           // ticks (10 Hz)
+  int gps_delay = 0;            // ticks of latency
   Vec3 mag_W{0.2, 0.02, 0.45};  // gauss
   double mag_sigma = 0.003;     // gauss per axis
   int mag_every = 2;
@@ -123,8 +125,8 @@ class Sensors {
       const Eigen::Matrix3d Rd = xd.q().toRotationMatrix();
       in.gps_new = true;
       in.gps_p_W = xd.p + Rd * s_.r_gps_B + Vec3(s_.gps_sigma_ne * N(), s_.gps_sigma_ne * N(), s_.gps_sigma_d * N());
-      in.gps_v_W = xd.v + Rd * xd.w_B().cross(s_.r_gps_B) +
-                   Vec3(s_.gps_vel_ne * N(), s_.gps_vel_ne * N(), s_.gps_vel_d * N());
+      in.gps_v_W =
+          xd.v + Rd * xd.w_B().cross(s_.r_gps_B) + Vec3(s_.gps_vel_ne * N(), s_.gps_vel_ne * N(), s_.gps_vel_d * N());
     }
     if (k % s_.mag_every == 0) {
       in.mag_new = true;
@@ -203,10 +205,10 @@ struct RunStats {
 
 /// Runs the filter for `ticks` ticks (first Update at tick 1, Initialize with the truth at 0 unless
 /// self_init); `edit` may change the inputs of a tick (outages, outliers).
-RunStats RunFilter(NavigationFilter* f, const Trajectory& traj, const SensorSetup& s, uint64_t seed, int ticks,
-             double t_from, bool self_init = false,
-             const std::function<void(int, NavInputs*)>& edit = nullptr,
-             const std::function<void(int, const Truth&, const NavEstimate&, const NavigationFilter&)>& watch = nullptr) {
+RunStats RunFilter(
+    NavigationFilter* f, const Trajectory& traj, const SensorSetup& s, uint64_t seed, int ticks, double t_from,
+    bool self_init = false, const std::function<void(int, NavInputs*)>& edit = nullptr,
+    const std::function<void(int, const Truth&, const NavEstimate&, const NavigationFilter&)>& watch = nullptr) {
   Sensors sensors(traj, s, seed);
   if (!self_init) f->Initialize(TruthEstimate(traj(0.0)));
   RunStats st;
@@ -331,8 +333,14 @@ TEST(NavigationFilter, GpsOutageDegradesGracefullyAndRecovers) {
   auto watch = [&](int k, const Truth& x, const NavEstimate& est, const NavigationFilter& nf) {
     const Vec3 e = x.p - est.p_W;
     const double sig = std::sqrt(nf.covariance().block<3, 3>(0, 0).trace());
-    if (k == 2999) { err_before = e.norm(); sig_before = sig; }
-    if (k == 3999) { err_end = e.norm(); sig_end = sig; }
+    if (k == 2999) {
+      err_before = e.norm();
+      sig_before = sig;
+    }
+    if (k == 3999) {
+      err_end = e.norm();
+      sig_end = sig;
+    }
     if (k == 4500) err_after = e.norm();
     // during the outage the error stays inside the filter's own 3-sigma bound on every axis
     if (k >= 3000 && k < 4000)
@@ -344,9 +352,9 @@ TEST(NavigationFilter, GpsOutageDegradesGracefullyAndRecovers) {
   s2.sonar = false;
   RunFilter(&f, Hover, s2, 3, 5000, 0.0, false, edit, watch);
   EXPECT_TRUE(consistent);
-  EXPECT_GT(sig_end, 3.0 * sig_before);     // the covariance grows during the outage
-  EXPECT_LT(err_end, 2.0);                  // m after 10 s on the IMU alone
-  EXPECT_LT(err_after, 3.0 * s.gps_sigma_d);  // recovered 5 s after GPS returns
+  EXPECT_GT(sig_end, 3.0 * sig_before);          // the covariance grows during the outage
+  EXPECT_LT(err_end, 2.0);                       // m after 10 s on the IMU alone
+  EXPECT_LT(err_after, 3.0 * s.gps_sigma_d);     // recovered 5 s after GPS returns
   EXPECT_EQ(f.rejected(NavSensor::kGpsPos), 0);  // the first samples after the outage pass the gate
   std::printf("outage: err before %.3f (sigma %.3f), at end %.3f (sigma %.3f), 5 s after %.3f m\n", err_before,
               sig_before, err_end, sig_end, err_after);
@@ -389,7 +397,8 @@ TEST(NavigationFilter, PersistentGpsJumpEndsInAReset) {
   const SensorSetup s;
   NavigationFilter f(ParamsFor(s), s.mag_W, kDt);
   Vec3 p_end;
-  RunFilter(&f, Hover, s, 5, 3000, 0.0, false,
+  RunFilter(
+      &f, Hover, s, 5, 3000, 0.0, false,
       [](int k, NavInputs* in) {
         if (k >= 2000) in->gps_p_W += Vec3(30.0, 0.0, 0.0);
       },
@@ -433,7 +442,8 @@ TEST(NavigationFilter, SonarRangeIsCorrectedForTilt) {
   NavigationFilter f(p, s.mag_W, kDt);
   Truth x0 = TiltedStatic(0);
   double err = 0;
-  RunFilter(&f, TiltedStatic, s, 7, 2000, 0.0, false,
+  RunFilter(
+      &f, TiltedStatic, s, 7, 2000, 0.0, false,
       [](int, NavInputs* in) { in->gps_p_W.z() += 2.0; },  // GPS height 2 m off: must not matter
       [&](int, const Truth& x, const NavEstimate& e, const NavigationFilter&) { err = e.p_W.z() - x.p.z(); });
   EXPECT_LT(std::abs(err), 0.03) << err;
@@ -448,9 +458,9 @@ TEST(NavigationFilter, InitializesItselfFromTheFirstSamples) {
   EXPECT_FALSE(f.initialized());
   int k_aligned = -1;
   const RunStats st = RunFilter(&f, Hover, s, 8, 3000, 15.0, true, nullptr,
-                          [&](int k, const Truth&, const NavEstimate&, const NavigationFilter& nf) {
-                            if (k_aligned < 0 && nf.aligned()) k_aligned = k;
-                          });
+                                [&](int k, const Truth&, const NavEstimate&, const NavigationFilter& nf) {
+                                  if (k_aligned < 0 && nf.aligned()) k_aligned = k;
+                                });
   EXPECT_EQ(k_aligned, 0);  // tick 0 has mag and GPS samples
   EXPECT_LT(st.max_att_deg, 1.0);
   EXPECT_LT(st.max_vel, 0.1);
@@ -529,11 +539,9 @@ TEST(NavigationFilter, BaroDatumIsAveragedAtTheStart) {
   p.gps_pos_sigma_d = 50.0;
   p.gps_vel_sigma_d = 50.0;
   NavigationFilter f(p, s.mag_W, kDt);
-  const RunStats st = RunFilter(&f, Hover, s, 14, 3000, 10.0, false, [](int, NavInputs* in) {
-    in->baro_alt -= 3.0;
-  });
+  const RunStats st = RunFilter(&f, Hover, s, 14, 3000, 10.0, false, [](int, NavInputs* in) { in->baro_alt -= 3.0; });
   EXPECT_LE(f.rejected(NavSensor::kBaro), 5);
   EXPECT_GT(f.accepted(NavSensor::kBaro), 490);
   EXPECT_EQ(f.stats(NavSensor::kBaro).skipped, 101);  // samples at 0.05 s ... 5.05 s average the datum
-  EXPECT_LT(st.max_pos, 1.0);  // 2 baro sigmas: the height holds
+  EXPECT_LT(st.max_pos, 1.0);                         // 2 baro sigmas: the height holds
 }

@@ -1,6 +1,6 @@
 // The closed loop: determinism, the input/state pairing of the log, outcomes (crash, divergence,
 // interruption) as results, and the CSV writer's round-trip floats.
-#include <gtest/gtest.h>
+#include "sim/run.h"
 
 #include <cmath>
 #include <cstdio>
@@ -11,10 +11,11 @@
 #include <random>
 #include <sstream>
 
+#include <gtest/gtest.h>
+
+#include "sensors/rng.h"
 #include "sim/errors.h"
 #include "sim/log.h"
-#include "sensors/rng.h"
-#include "sim/run.h"
 #include "sim/scenario.h"
 #include "tests/sim/sim_test_util.h"
 
@@ -51,7 +52,8 @@ TEST(Run, SameSeedSameLogDifferentSeedDifferentWind) {
 TEST(Run, RowKHoldsTheInputInForceAtTk) {
   // a 3211 starting at 2 s: its first pulse is applied over [2.00, 2.01), so it first appears in the
   // row of t = 2.01; the row of t = 2.00 still holds the input applied over [1.99, 2.00)
-  const Scenario s = Short(4.0, {{"manoeuvres", "[{type: \"3211\", channel: ped, start: 2, amplitude: 0.05, unit_time: 0.2}]"}});
+  const Scenario s =
+      Short(4.0, {{"manoeuvres", "[{type: \"3211\", channel: ped, start: 2, amplitude: 0.05, unit_time: 0.2}]"}});
   MemoryLog log;
   const RunResult r = Fly(s, &log);
   ASSERT_EQ(r.status, RunStatus::kCompleted) << r.status_reason;
@@ -69,8 +71,9 @@ TEST(Run, RowKHoldsTheInputInForceAtTk) {
 }
 
 TEST(Run, GroundImpactIsACrashOutcome) {
-  const Scenario s = Short(10.0, {{"initial.altitude", "3"},
-                                  {"manoeuvres", "[{type: doublet, channel: col, start: 0.5, amplitude: -0.4, unit_time: 4}]"}});
+  const Scenario s =
+      Short(10.0, {{"initial.altitude", "3"},
+                   {"manoeuvres", "[{type: doublet, channel: col, start: 0.5, amplitude: -0.4, unit_time: 4}]"}});
   MemoryLog log;
   const RunResult r = Fly(s, &log);
   EXPECT_EQ(r.status, RunStatus::kCrashed);
@@ -85,8 +88,9 @@ TEST(Run, GroundImpactIsACrashOutcome) {
 }
 
 TEST(Run, AttitudeBeyondTheSafetyLimitIsADivergenceOutcome) {
-  const Scenario s = Short(10.0, {{"safety.max_tilt_deg", "1"},
-                                  {"manoeuvres", "[{type: \"3211\", channel: lat, start: 1, amplitude: 0.02, unit_time: 0.5}]"}});
+  const Scenario s =
+      Short(10.0, {{"safety.max_tilt_deg", "1"},
+                   {"manoeuvres", "[{type: \"3211\", channel: lat, start: 1, amplitude: 0.02, unit_time: 0.5}]"}});
   const RunResult r = Fly(s, nullptr);
   EXPECT_EQ(r.status, RunStatus::kDiverged);
   EXPECT_NE(r.status_reason.find("attitude beyond limit"), std::string::npos) << r.status_reason;

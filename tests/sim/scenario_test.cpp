@@ -1,12 +1,13 @@
 // Scenario loader: the default scenario, the resolved file, and every error path with its message.
-#include <gtest/gtest.h>
+#include "sim/scenario.h"
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "sim/errors.h"
-#include "sim/scenario.h"
 
 namespace fs = std::filesystem;
 using helisim::sim::LoadScenario;
@@ -148,13 +149,17 @@ TEST_F(ScenarioFiles, BadChoiceListsTheChoices) {
 }
 
 TEST_F(ScenarioFiles, ManoeuvreErrorsNameTheListIndex) {
-  std::string msg = ErrorOf("duration: 10\nmanoeuvres:\n  - {type: \"3211\", channel: lon, start: 1, amplitude: 0.01}\n"
-                            "  - {type: \"3211\", channel: yaw, start: 1, amplitude: 0.01}\n");
+  std::string msg = ErrorOf(
+      "duration: 10\nmanoeuvres:\n  - {type: \"3211\", channel: lon, start: 1, amplitude: 0.01}\n"
+      "  - {type: \"3211\", channel: yaw, start: 1, amplitude: 0.01}\n");
   EXPECT_NE(msg.find("manoeuvres[1].channel = 'yaw': expected one of: col, lat, lon, ped"), std::string::npos) << msg;
   msg = ErrorOf("duration: 10\nmanoeuvres:\n  - {type: \"3211\", channel: lon, start: -1, amplitude: 0.01}\n");
-  EXPECT_NE(msg.find("manoeuvres[0].start = '-1': Violated constraint: 0 <= start <= 1e+06 s"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("manoeuvres[0].start = '-1': Violated constraint: 0 <= start <= 1e+06 s"), std::string::npos)
+      << msg;
   msg = ErrorOf("duration: 10\nmanoeuvres:\n  - {type: \"3211\", channel: lon, start: 1, amplitude: 0.9}\n");
-  EXPECT_NE(msg.find("manoeuvres[0].amplitude = '0.9': Violated constraint: -0.5 <= amplitude <= 0.5 rad"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("manoeuvres[0].amplitude = '0.9': Violated constraint: -0.5 <= amplitude <= 0.5 rad"),
+            std::string::npos)
+      << msg;
   msg = ErrorOf("duration: 10\nmanoeuvres:\n  - {type: \"3211\", channel: lon, amplitude: 0.01}\n");
   EXPECT_NE(msg.find("manoeuvres[0]: missing required key 'start'"), std::string::npos) << msg;
 }

@@ -1,11 +1,11 @@
 #include "sim/wind.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <complex>
 #include <functional>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace helisim::sim {
 namespace {
@@ -23,8 +23,8 @@ struct Record {
   std::vector<double> u, v, w, p, q, r;
 };
 
-Record Simulate(const WindParams& params, uint64_t seed, int n, double dt, double altitude_m,
-                double airspeed, double heading = 0.0) {
+Record Simulate(const WindParams& params, uint64_t seed, int n, double dt, double altitude_m, double airspeed,
+                double heading = 0.0) {
   WindModel model(params, {}, seed);
   Record rec;
   for (auto* x : {&rec.u, &rec.v, &rec.w, &rec.p, &rec.q, &rec.r}) x->reserve(n);
@@ -79,8 +79,8 @@ double IntegrateHalfLine(const std::function<double(double)>& f, double omega0) 
 // |H(j omega)|^2 of the reference's shaping filters, written independently of sim/wind.cpp
 double H2vw(double om, double sigma, double L, double V) {
   const std::complex<double> s(0.0, om);
-  const std::complex<double> h = sigma * std::sqrt(L / (kPi * V)) * (1.0 + std::sqrt(3.0) * L / V * s) /
-                                 ((1.0 + L / V * s) * (1.0 + L / V * s));
+  const std::complex<double> h =
+      sigma * std::sqrt(L / (kPi * V)) * (1.0 + std::sqrt(3.0) * L / V * s) / ((1.0 + L / V * s) * (1.0 + L / V * s));
   return std::norm(h);
 }
 
@@ -122,8 +122,7 @@ TEST(Dryden, SigmaPIsTheIntegralOfHp) {
   for (double V : {3.0, 20.0}) {
     const double k2 = sw * sw * (0.8 / V) * std::cbrt(kPi / (4 * b)) / std::cbrt(Lw * Lw);
     const double tp = 4 * b / (kPi * V);
-    const double var = IntegrateHalfLine(
-        [&](double om) { return k2 / (1 + tp * tp * om * om); }, 1 / tp);
+    const double var = IntegrateHalfLine([&](double om) { return k2 / (1 + tp * tp * om * om); }, 1 / tp);
     EXPECT_NEAR(DrydenSigmaP(sw, Lw, b), std::sqrt(var), 1e-6 * std::sqrt(var));
   }
 }
@@ -132,9 +131,7 @@ TEST(Dryden, SigmaPIsTheIntegralOfHp) {
 // Standard error of the RMS about 0.8 % for u, v, less for w; of the autocorrelations < 0.012.
 class DrydenRecord : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    rec_ = new Record(Simulate(Turbulent(), 12345, kN, kDt, kAlt, kV));
-  }
+  static void SetUpTestSuite() { rec_ = new Record(Simulate(Turbulent(), 12345, kN, kDt, kAlt, kV)); }
   static void TearDownTestSuite() {
     delete rec_;
     rec_ = nullptr;
@@ -203,15 +200,9 @@ TEST_F(DrydenRecord, AngularRatesMatchTheirSpectra) {
   // cross-covariances (sign convention q = -dw/dx, r = +dv/dx):
   // E[q w] = -(1/V) int om^2 T_q/(1 + om^2 T_q^2) |H_w|^2, E[r v] likewise with +, T_r, H_v
   const double qw = -IntegrateHalfLine(
-      [&](double om) {
-        return om * om * tq / (1 + om * om * tq * tq) * H2vw(om, sc.sigma_w, sc.L_w, kV) / kV;
-      },
-      om0);
+      [&](double om) { return om * om * tq / (1 + om * om * tq * tq) * H2vw(om, sc.sigma_w, sc.L_w, kV) / kV; }, om0);
   const double rv = IntegrateHalfLine(
-      [&](double om) {
-        return om * om * tr / (1 + om * om * tr * tr) * H2vw(om, sc.sigma_u, sc.L_u, kV) / kV;
-      },
-      om0);
+      [&](double om) { return om * om * tr / (1 + om * om * tr * tr) * H2vw(om, sc.sigma_u, sc.L_u, kV) / kV; }, om0);
   ASSERT_LT(qw, 0.0);
   ASSERT_GT(rv, 0.0);
   EXPECT_NEAR(Covariance(rec_->q, rec_->w) / qw, 1.0, 0.1);
@@ -243,9 +234,7 @@ TEST(Dryden, HighAltitudeStiffRateFilter) {
   const DrydenScales sc = LowAltitudeDryden(alt, prm.w20, 3.048);
   const double b = prm.rotor_diameter, tq = 4 * b / (kPi * V);
   const double var_q = IntegrateHalfLine(
-      [&](double om) {
-        return (om / V) * (om / V) / (1 + tq * tq * om * om) * H2vw(om, sc.sigma_w, sc.L_w, V);
-      },
+      [&](double om) { return (om / V) * (om / V) / (1 + tq * tq * om * om) * H2vw(om, sc.sigma_w, sc.L_w, V); },
       1 / tq);
   EXPECT_NEAR(std::sqrt(MeanSquare(rec.q)) / std::sqrt(var_q), 1.0, 0.05);
   EXPECT_NEAR(std::sqrt(MeanSquare(rec.p)) / DrydenSigmaP(sc.sigma_w, sc.L_w, b), 1.0, 0.05);
@@ -279,12 +268,12 @@ TEST(Gust, OneMinusCosineShapeIsExact) {
   const auto f = [&](double t) { return GustVelocity_W(g, t).dot(g.v_W) / g.v_W.squaredNorm(); };
   EXPECT_EQ(f(1.999), 0.0);
   EXPECT_EQ(f(2.0), 0.0);
-  EXPECT_NEAR(f(2.5), 0.25, 1e-12);    // (1 - cos(pi/3))/2
-  EXPECT_NEAR(f(2.75), 0.5, 1e-12);    // (1 - cos(pi/2))/2
-  EXPECT_NEAR(f(3.0), 0.75, 1e-12);    // (1 - cos(2pi/3))/2
+  EXPECT_NEAR(f(2.5), 0.25, 1e-12);  // (1 - cos(pi/3))/2
+  EXPECT_NEAR(f(2.75), 0.5, 1e-12);  // (1 - cos(pi/2))/2
+  EXPECT_NEAR(f(3.0), 0.75, 1e-12);  // (1 - cos(2pi/3))/2
   EXPECT_NEAR(f(3.5), 1.0, 1e-12);
   EXPECT_NEAR(f(4.0), 1.0, 1e-12);
-  EXPECT_NEAR(f(4.5), 1.0, 1e-12);     // start of the ramp-down
+  EXPECT_NEAR(f(4.5), 1.0, 1e-12);  // start of the ramp-down
   EXPECT_NEAR(f(5.25), 0.5, 1e-12);
   EXPECT_NEAR(f(5.5), 0.25, 1e-12);
   EXPECT_NEAR(f(5.999999), 0.0, 1e-10);
@@ -317,11 +306,9 @@ TEST(Wind, MeanWindDirectionIsFrom) {
   prm.mean_speed = 5.0;
   prm.mean_down = -0.5;
   prm.mean_direction = 0.0;  // from the north: air moves south
-  EXPECT_NEAR((WindModel(prm, {}, 0).Current(0).v_W - Eigen::Vector3d(-5, 0, -0.5)).norm(), 0,
-              1e-12);
+  EXPECT_NEAR((WindModel(prm, {}, 0).Current(0).v_W - Eigen::Vector3d(-5, 0, -0.5)).norm(), 0, 1e-12);
   prm.mean_direction = kPi;  // from the south
-  EXPECT_NEAR((WindModel(prm, {}, 0).Current(0).v_W - Eigen::Vector3d(5, 0, -0.5)).norm(), 0,
-              1e-12);
+  EXPECT_NEAR((WindModel(prm, {}, 0).Current(0).v_W - Eigen::Vector3d(5, 0, -0.5)).norm(), 0, 1e-12);
 }
 
 TEST(Wind, DisabledTurbulenceIsZero) {
@@ -359,9 +346,7 @@ TEST(Wind, DeterministicBySeedAndCheckpointable) {
 
   // save in the middle of a run with a varying airspeed and altitude, restore into a fresh model
   WindModel m1(Turbulent(), {}, 77);
-  const auto drive = [](WindModel& m, int k) {
-    m.Step(0.01, 5.0 + 0.01 * k, 3.0 + 0.002 * k, 0.001 * k);
-  };
+  const auto drive = [](WindModel& m, int k) { m.Step(0.01, 5.0 + 0.01 * k, 3.0 + 0.002 * k, 0.001 * k); };
   for (int k = 0; k < 500; ++k) drive(m1, k);
   const std::vector<double> st = m1.SaveState();
   ASSERT_EQ(st.size(), static_cast<size_t>(WindModel::kStateSize));

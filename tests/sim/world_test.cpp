@@ -1,10 +1,11 @@
 #include "sim/world.h"
 
-#include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
+
+#include <Eigen/Geometry>
+
+#include <gtest/gtest.h>
 
 #include "dynamics/contact.h"
 
@@ -63,23 +64,20 @@ TEST(WorldTest, SlopeMatchesAnalyticPlane) {
   p.terrain = TerrainType::kSlope;
   // 20 deg, falling toward the south-west direction; normal given pointing down (flipped inside)
   const double theta = 20.0 * kPi / 180.0, az = 0.6;
-  const Eigen::Vector3d n_up(-std::sin(theta) * std::cos(az), -std::sin(theta) * std::sin(az),
-                             -std::cos(theta));
+  const Eigen::Vector3d n_up(-std::sin(theta) * std::cos(az), -std::sin(theta) * std::sin(az), -std::cos(theta));
   p.slope.normal_W = -3.0 * n_up;
   p.slope.point_W = Eigen::Vector3d(10.0, -5.0, -2.0);
   const World w(p);
   Lcg rng;
   for (int k = 0; k < 200; ++k) {
     const double north = rng.Uniform(-300, 300), east = rng.Uniform(-300, 300);
-    const double z_exact = p.slope.point_W.z() -
-                           (n_up.x() * (north - 10.0) + n_up.y() * (east + 5.0)) / n_up.z();
+    const double z_exact = p.slope.point_W.z() - (n_up.x() * (north - 10.0) + n_up.y() * (east + 5.0)) / n_up.z();
     Eigen::Vector3d n;
     EXPECT_NEAR(Ground(w, north, east, &n), z_exact, kExact);
     EXPECT_NEAR((n - n_up).norm(), 0.0, 1e-12);
     // a sonar 0.5 .. 8 m above the ground, looking along a tilted body axis
     const Eigen::Vector3d o(north, east, z_exact - rng.Uniform(0.5, 8.0));
-    const Eigen::Vector3d d =
-        Eigen::Vector3d(rng.Uniform(-0.4, 0.4), rng.Uniform(-0.4, 0.4), 1.0).normalized();
+    const Eigen::Vector3d d = Eigen::Vector3d(rng.Uniform(-0.4, 0.4), rng.Uniform(-0.4, 0.4), 1.0).normalized();
     const double s_exact = n_up.dot(p.slope.point_W - o) / n_up.dot(d);
     const auto r = w.CastRay(o, d, 20.0);
     ASSERT_TRUE(r.has_value());
@@ -143,9 +141,7 @@ HeightFieldParams KnownGrid() {
   h.spacing_east = 3.0;
   h.origin_north = -2.0;
   h.origin_east = 1.0;
-  h.elevation = {0.0, 1.0, 4.0, 2.0,
-                 3.0, -1.0, 0.5, 5.0,
-                 1.0, 2.0, 6.0, 0.0};
+  h.elevation = {0.0, 1.0, 4.0, 2.0, 3.0, -1.0, 0.5, 5.0, 1.0, 2.0, 6.0, 0.0};
   return h;
 }
 
@@ -220,8 +216,7 @@ TEST(WorldTest, TriangleMeshGroundAndRays) {
   p.terrain = TerrainType::kMesh;
   // a 40 m x 40 m quad in two triangles on the plane z = -0.1 n (rises toward north), plus a
   // separate raised triangle (a ramp) lying above part of it
-  p.mesh.vertices_W = {{-20, -20, 2}, {20, -20, -2}, {20, 20, -2}, {-20, 20, 2},
-                       {0, 0, -5}, {10, 0, -5}, {0, 10, -5}};
+  p.mesh.vertices_W = {{-20, -20, 2}, {20, -20, -2}, {20, 20, -2}, {-20, 20, 2}, {0, 0, -5}, {10, 0, -5}, {0, 10, -5}};
   p.mesh.indices = {0, 1, 2, 0, 2, 3, 4, 5, 6};
   const World w(p);
   Lcg rng;
@@ -268,8 +263,7 @@ TEST(WorldTest, SphereCollidesWithBoxOnlyWhenOverlapping) {
   EXPECT_TRUE(w.CollidesWithObstacle(Eigen::Vector3d(0, 0, -0.45), q, 0.5, &what));
   EXPECT_EQ(what, "terrain");
   EXPECT_FALSE(w.CollidesWithObstacle(Eigen::Vector3d(0, 0, -0.55), q, 0.5, nullptr));
-  EXPECT_THROW(w.CollidesWithObstacle(Eigen::Vector3d::Zero(), q, 0.0, nullptr),
-               std::invalid_argument);
+  EXPECT_THROW(w.CollidesWithObstacle(Eigen::Vector3d::Zero(), q, 0.0, nullptr), std::invalid_argument);
 }
 
 TEST(WorldTest, VehicleBoxRestingOnSkidsIsClearButStrikesRisingTerrain) {
@@ -301,8 +295,7 @@ TEST(WorldTest, VehicleBoxRestingOnSkidsIsClearButStrikesRisingTerrain) {
   EXPECT_TRUE(flat.CollidesWithObstacle(cg_hit, q_yaw, body, &what));
   EXPECT_EQ(what, "box 'hangar' (#0)");
   // landed on the hangar's roof: clear
-  EXPECT_FALSE(flat.CollidesWithObstacle(Eigen::Vector3d(10.0, 0.0, -3.0 - skid_height), q_yaw, body,
-                                         &what)) << what;
+  EXPECT_FALSE(flat.CollidesWithObstacle(Eigen::Vector3d(10.0, 0.0, -3.0 - skid_height), q_yaw, body, &what)) << what;
 
   // a 1 m step in a height field (ground rises from 0 at east 0 to 1 m at east 0.5): hovering
   // 1 cm above the flat part, nose east, the box strikes the step before the skids reach it
@@ -315,16 +308,13 @@ TEST(WorldTest, VehicleBoxRestingOnSkidsIsClearButStrikesRisingTerrain) {
   h.spacing_east = 0.5;
   h.origin_north = -10.0;
   h.origin_east = -3.0;
-  h.elevation = {0, 0, 0, 0, 0, 0, 0, 1,
-                 0, 0, 0, 0, 0, 0, 0, 1};
+  h.elevation = {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 1};
   const World step(hp);
   const Eigen::Quaterniond q_east(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));
   // box front end at east -1.5 + 0.8 = -0.7: over flat ground
-  EXPECT_FALSE(step.CollidesWithObstacle(Eigen::Vector3d(0.0, -1.5, -skid_height - 0.01), q_east,
-                                         body, &what)) << what;
+  EXPECT_FALSE(step.CollidesWithObstacle(Eigen::Vector3d(0.0, -1.5, -skid_height - 0.01), q_east, body, &what)) << what;
   // box front end at east 0.2, where the ground is 0.4 m up; the skids (east <= -0.4) are clear
-  EXPECT_TRUE(step.CollidesWithObstacle(Eigen::Vector3d(0.0, -0.6, -skid_height - 0.01), q_east,
-                                        body, &what));
+  EXPECT_TRUE(step.CollidesWithObstacle(Eigen::Vector3d(0.0, -0.6, -skid_height - 0.01), q_east, body, &what));
   EXPECT_EQ(what, "terrain");
 }
 

@@ -1,15 +1,16 @@
 // helisim campaign, flown for real (a few seconds of flight per run, a dozen runs): the same runs.csv
 // with --jobs 1, --jobs 2 and mpirun -np 2; resume after kill -9; replay equals the row; a failing
 // run does not stop the campaign; the HDF5 training file reads back with its labels.
-#include <gtest/gtest.h>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
 #include <hdf5.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
-#include <cmath>
-#include <thread>
+#include <gtest/gtest.h>
 
 #include "campaign/campaign.h"
 #include "campaign/runner.h"
@@ -87,9 +88,9 @@ TEST_F(CampaignCli, CompletesWithAFailingRunAndWritesItsOutputs) {
     }
   }
   EXPECT_EQ(completed, 10);
-  for (const char* f : {"tables.md", "tables.csv", "summary.json", "campaign.resolved.yaml", "roc.csv",
-                        "detection_probability.csv", "false_alarm_rate.csv", "detection_times.csv",
-                        "calibration_default.txt", "roc_default.png"})
+  for (const char* f :
+       {"tables.md", "tables.csv", "summary.json", "campaign.resolved.yaml", "roc.csv", "detection_probability.csv",
+        "false_alarm_rate.csv", "detection_times.csv", "calibration_default.txt", "roc_default.png"})
     EXPECT_TRUE(std::filesystem::exists(scratch_->Path("ref") + "/" + f)) << f;
   EXPECT_NE(Slurp(scratch_->Path("ref") + "/summary.json").find("\"runs\": 11"), std::string::npos);
 }
@@ -210,8 +211,9 @@ TEST_F(CampaignCli, TrainingHdf5HasLabelsWhereTheFaultsAre) {
 }
 
 TEST_F(CampaignCli, BadCampaignFileFailsBeforeAnyRun) {
-  const std::string bad = scratch_->Write("bad.yaml", "format_version: 1\nscenario: base.yaml\nfault_free_runs: 2\n"
-                                                      "parameters:\n  vehicle.mass: {dist: uniform, min: 8}\n");
+  const std::string bad = scratch_->Write("bad.yaml",
+                                          "format_version: 1\nscenario: base.yaml\nfault_free_runs: 2\n"
+                                          "parameters:\n  vehicle.mass: {dist: uniform, min: 8}\n");
   const auto r = Sh("campaign " + bad + " --out " + scratch_->Path("bad_out"));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("bad.yaml:5:"), std::string::npos) << r.out;

@@ -1,11 +1,5 @@
 // The `helisim` command line as a user runs it: outputs of `run`, refusal of a non-empty output
 // directory, `check`, and exit code 2 with a clear message for bad input.
-#include <gtest/gtest.h>
-
-#include "tests/tools/cli_test_util.h"
-
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +7,12 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include "tests/tools/cli_test_util.h"
 
 namespace fs = std::filesystem;
 namespace test_util = helisim::tools::test_util;
@@ -47,10 +47,10 @@ TEST_F(Cli, RunWritesLogSummaryResolvedScenarioAndPlots) {
                         "sensors_gps.png", "sensors_other.png", "navigation.png"})
     EXPECT_TRUE(fs::exists(dir_ / f)) << f;
   const std::string summary = Slurp(dir_ / "summary.json");
-  for (const char* key : {"\"format_version\"", "\"helisim_version\"", "\"status\": \"completed\"", "\"status_time_s\"",
-                          "\"status_reason\"", "\"duration_s\": 22", "\"wall_s\"", "\"real_time_factor\"",
-                          "\"integrator\"", "\"steps\"", "\"rhs_evals\"", "\"error_test_failures\"", "\"restarts\"",
-                          "\"seed\": 3"})
+  for (const char* key :
+       {"\"format_version\"", "\"helisim_version\"", "\"status\": \"completed\"", "\"status_time_s\"",
+        "\"status_reason\"", "\"duration_s\": 22", "\"wall_s\"", "\"real_time_factor\"", "\"integrator\"", "\"steps\"",
+        "\"rhs_evals\"", "\"error_test_failures\"", "\"restarts\"", "\"seed\": 3"})
     EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
   std::ifstream log(dir_ / "log.csv");
   std::string header;
@@ -89,7 +89,8 @@ TEST_F(Cli, CheckAcceptsTheDefaultAndRejectsABadFileWithExitCode2) {
   std::ofstream(dir_ / "bad.yaml") << "duration: 10\nwind:\n  w20: -1\n";
   r = Sh("check " + (dir_ / "bad.yaml").string());
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("bad.yaml:3:8: wind.w20 = '-1': Violated constraint: 0 <= w20 <= 50 m/s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bad.yaml:3:8: wind.w20 = '-1': Violated constraint: 0 <= w20 <= 50 m/s"), std::string::npos)
+      << r.out;
   // a bad scenario writes nothing
   r = Sh("run " + (dir_ / "bad.yaml").string() + " --out " + (dir_ / "out").string());
   EXPECT_EQ(r.code, 2) << r.out;
@@ -110,9 +111,10 @@ TEST_F(Cli, UsageErrorsExitWith2AndHelpWith0) {
 
 TEST_F(Cli, CrashIsAnOutcomeWithExitCode0) {
   fs::create_directories(dir_);
-  std::ofstream(dir_ / "crash.yaml") << "duration: 10\nvehicle: " << HELISIM_SOURCE_DIR
-                                     << "/scenarios/vehicles/xcell60.yaml\ninitial: {altitude: 3}\n"
-                                        "manoeuvres:\n  - {type: doublet, channel: col, start: 0.5, amplitude: -0.4, unit_time: 4}\n";
+  std::ofstream(dir_ / "crash.yaml")
+      << "duration: 10\nvehicle: " << HELISIM_SOURCE_DIR
+      << "/scenarios/vehicles/xcell60.yaml\ninitial: {altitude: 3}\n"
+         "manoeuvres:\n  - {type: doublet, channel: col, start: 0.5, amplitude: -0.4, unit_time: 4}\n";
   const Result r = Sh("run " + (dir_ / "crash.yaml").string() + " --out " + (dir_ / "o").string() + " --no-plots");
   EXPECT_EQ(r.code, 0) << r.out;
   const std::string summary = Slurp(dir_ / "o" / "summary.json");
@@ -125,9 +127,10 @@ TEST_F(Cli, CtrlCEndsTheRunWithWhatWasFlownAndStatusInterrupted) {
   fs::create_directories(dir_);
   const std::string out = (dir_ / "o").string();
   // a background job of a non-interactive shell starts with SIGINT ignored; helisim installs its own
-  const std::string cmd = "sh -c '" + std::string(HELISIM_BINARY) + " run " + kDefault + " --out " + out +
-                          " --duration 100000 --no-plots > /dev/null 2>&1 & pid=$!; sleep 1.5; kill -INT $pid; wait $pid; "
-                          "echo rc=$?'";
+  const std::string cmd =
+      "sh -c '" + std::string(HELISIM_BINARY) + " run " + kDefault + " --out " + out +
+      " --duration 100000 --no-plots > /dev/null 2>&1 & pid=$!; sleep 1.5; kill -INT $pid; wait $pid; "
+      "echo rc=$?'";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   char buf[256] = {0};

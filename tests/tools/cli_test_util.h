@@ -1,12 +1,12 @@
 #pragma once
 // Shared by the command-line tests: run the built `helisim` binary and read what it wrote.
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <sys/wait.h>
 
 namespace helisim::tools::test_util {
 

@@ -1,10 +1,11 @@
 // helisim fdi / calibrate / baseline as a user runs them: outputs, exit codes, bad inputs.
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
 
 #include "tests/tools/cli_test_util.h"
 
@@ -31,7 +32,8 @@ class FdiCli : public ::testing::Test {
            "wind: {mean_speed: 3.0, mean_direction: 4.71238898, turbulence_enabled: 1, w20: 15.433}\n"
            "manoeuvres:\n  - {type: \"3211\", channel: ped, start: 20, amplitude: 0.030, unit_time: 0.4}\n"
            "navigation: {source: truth}\n";
-    const auto r = Sh("run " + (dir_ / "flight.yaml").string() + " --out " + (dir_ / "flight").string() + " --no-plots");
+    const auto r =
+        Sh("run " + (dir_ / "flight.yaml").string() + " --out " + (dir_ / "flight").string() + " --no-plots");
     ASSERT_EQ(r.code, 0) << r.out;
     std::ofstream(dir_ / "faults.yaml") << "faults:\n  - {channel: gyro_z, type: drift, start: 21, offset: 0.08}\n"
                                         << "  - {channel: mag_x, type: stuck, start: 25, value: 0, duration: 5}\n";
@@ -56,14 +58,16 @@ TEST_F(FdiCli, InjectsFaultsIntoARecordedLogAndReportsThem) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const std::string summary = Slurp(out / "summary.json");
   EXPECT_NE(summary.find("\"faults\": ["), std::string::npos);
-  EXPECT_NE(summary.find("\"channel\": \"gyro_z\", \"type\": \"drift\", \"onset_s\": 21"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"channel\": \"gyro_z\", \"type\": \"drift\", \"onset_s\": 21"), std::string::npos)
+      << summary;
   EXPECT_NE(summary.find("\"envelope_source\": \"navigation estimate\""), std::string::npos);
   const std::string header = Slurp(out / "log.csv").substr(0, 4000);
-  for (const char* col : {"res_gyro_z", "alarm_gyro_z", "res_gyro_z.flat", "fault_gyro_z", "fault_mag_x", "fdi_envelope"})
+  for (const char* col :
+       {"res_gyro_z", "alarm_gyro_z", "res_gyro_z.flat", "fault_gyro_z", "fault_mag_x", "fdi_envelope"})
     EXPECT_NE(header.find(col), std::string::npos) << col;
   // a non-empty output directory is refused without --force
-  const auto again = Sh("fdi " + Bank() + " " + Log() + " --thresholds " + Thr() + " --config " + Monitor() + " --out " +
-                        out.string());
+  const auto again = Sh("fdi " + Bank() + " " + Log() + " --thresholds " + Thr() + " --config " + Monitor() +
+                        " --out " + out.string());
   EXPECT_EQ(again.code, 2) << again.out;
 }
 

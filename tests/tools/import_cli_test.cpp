@@ -1,10 +1,10 @@
 // End to end: `helisim import` (the built binary) on the shipped logs and on bad input.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "tests/shipped_data.h"
 #include "tests/tools/cli_test_util.h"
@@ -66,10 +66,12 @@ TEST(ImportCli, IdentifyWarnsOnAModelWorseThanTheMeanOnItsOwnData) {
   if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
   const std::string csv = Tmp("small.csv"), bank = Tmp("small_bank.yaml");
   ASSERT_EQ(Sh("import " + log + " --out " + csv).code, 0);
-  const auto r = Sh("identify " + csv + " --inputs u_roll,u_pitch,u_yaw,u_thrust --outputs gyro_x,gyro_y --per-output " +
-                    "--from 2.2 --to 3.0 --out " + bank);
+  const auto r =
+      Sh("identify " + csv + " --inputs u_roll,u_pitch,u_yaw,u_thrust --outputs gyro_x,gyro_y --per-output " +
+         "--from 2.2 --to 3.0 --out " + bank);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("warning: one-step VAF below 0 (or undefined) on the identification data itself for gyro_x"), std::string::npos)
+  EXPECT_NE(r.out.find("warning: one-step VAF below 0 (or undefined) on the identification data itself for gyro_x"),
+            std::string::npos)
       << r.out;
   EXPECT_TRUE(fs::exists(bank));
 }

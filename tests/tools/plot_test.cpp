@@ -1,7 +1,5 @@
 #include "tools/plot.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -11,14 +9,16 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <gtest/gtest.h>
+
 namespace helisim::plot {
 namespace {
 
 namespace fs = std::filesystem;
 
 // the first palette entries (BGR), as documented in tools/plot.cpp: Okabe-Ito
-const cv::Vec3b kBlue(178, 114, 0), kVermillion(0, 94, 213), kGreen(115, 158, 0),
-    kPurple(167, 121, 204), kOrange(0, 159, 230), kSky(233, 180, 86);
+const cv::Vec3b kBlue(178, 114, 0), kVermillion(0, 94, 213), kGreen(115, 158, 0), kPurple(167, 121, 204),
+    kOrange(0, 159, 230), kSky(233, 180, 86);
 
 fs::path TempPng(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / "helisim_plot_test";
@@ -35,8 +35,7 @@ cv::Mat SaveAndRead(const Figure& f, const std::string& name) {
 }
 
 bool Near(const cv::Vec3b& a, const cv::Vec3b& b, int tol = 24) {
-  return std::abs(a[0] - b[0]) <= tol && std::abs(a[1] - b[1]) <= tol &&
-         std::abs(a[2] - b[2]) <= tol;
+  return std::abs(a[0] - b[0]) <= tol && std::abs(a[1] - b[1]) <= tol && std::abs(a[2] - b[2]) <= tol;
 }
 
 /// Pixels of one colour: count, mean row and column, column extent.
@@ -108,8 +107,8 @@ TEST(Plot, LinearAxisPutsCurvesWhereTheDataSay) {
   p.vlines.push_back({2.5, "", 5});                  // x = 2.5, sky blue
   f.panels.push_back(p);
   const cv::Mat img = SaveAndRead(f, "linear.png");
-  const Blob a = Find(img, kBlue), b = Find(img, kVermillion), c = Find(img, kGreen),
-             d = Find(img, kOrange), v = Find(img, kSky);
+  const Blob a = Find(img, kBlue), b = Find(img, kVermillion), c = Find(img, kGreen), d = Find(img, kOrange),
+             v = Find(img, kSky);
   ASSERT_GT(a.count, 100);
   ASSERT_GT(b.count, 100);
   ASSERT_GT(c.count, 100);

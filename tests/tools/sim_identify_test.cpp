@@ -6,12 +6,6 @@
 // (README "Identification"): gyro_x 97.6, gyro_y 94.4, gyro_z 94.8, acc_x 85.2, acc_y 95.3,
 // acc_z 86.9 %. Before the order rule ignored the gap after the first Hankel singular value,
 // gyro_z got order 1 and -140 %, which this test rejects.
-#include <gtest/gtest.h>
-
-#include "tests/tools/cli_test_util.h"
-
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +14,12 @@
 #include <map>
 #include <sstream>
 #include <string>
+
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include "tests/tools/cli_test_util.h"
 
 namespace fs = std::filesystem;
 namespace test_util = helisim::tools::test_util;
@@ -65,7 +65,8 @@ TEST_F(SimIdentify, PerOutputBankPredictsTheImuOnFreshFlightData) {
   const std::string bank = (dir_ / "bank.yaml").string();
   const Result id = Sh("identify " + (dir_ / "s1" / "log.csv").string() +
                        " --inputs u_col,u_lat,u_lon,u_ped --outputs gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z"
-                       " --per-output --out " + bank);
+                       " --per-output --out " +
+                       bank);
   ASSERT_EQ(id.code, 0) << id.out;
   // no output of the bank falls back to a first-order model (the pathology of the plain largest gap)
   EXPECT_EQ(id.out.find(": order 1 "), std::string::npos) << id.out;
