@@ -46,3 +46,7 @@ set_tests_properties(layering_check_catches_a_violation PROPERTIES
 # The tree is formatted by .clang-format (skipped where clang-format is not installed).
 add_test(NAME format_clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format_clang_format PROPERTIES SKIP_RETURN_CODE 77)
+
+# Golden outputs of the default scenario, the FDI example and the quick campaign (tests/golden/).
+add_test(NAME golden_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.sh $<TARGET_FILE:helisim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(golden_outputs PROPERTIES TIMEOUT 300)
