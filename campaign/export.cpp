@@ -13,6 +13,7 @@
 #include "common/yaml.h"
 #include "sensors/measurement.h"
 #include "sim/errors.h"
+#include "sim/log_schema.h"
 
 namespace fs = std::filesystem;
 
@@ -42,7 +43,7 @@ void AppendNumber(std::string* s, double v) {
 }  // namespace
 
 std::vector<std::string> TrainingColumns(const std::vector<sim::LogColumn>& log_columns, bool residuals) {
-  std::vector<std::string> cols = {"t"};
+  std::vector<std::string> cols = {sim::logcol::kTime};
   for (const char* u : kInputs) cols.push_back(u);
   for (const auto& s : SensorNames()) cols.push_back(s);
   for (const auto& c : log_columns)
@@ -73,7 +74,8 @@ void TrainingCsvWriter::Begin(const std::vector<sim::LogColumn>& columns) {
   for (const auto& name : out) {
     header += (header.empty() ? "" : ",") + name;
     // labels come from fault_<channel> (present only for faulty channels; 0 elsewhere)
-    const std::string src = name.rfind("label_", 0) == 0 ? "fault_" + name.substr(6) : name;
+    const auto label = name.rfind("label_", 0) == 0 ? sensors::ParseChannel(name.substr(6)) : std::nullopt;
+    const std::string src = label ? sim::logcol::Fault(*label) : name;
     const auto it = index.find(src);
     source_.push_back(it == index.end() ? -1 : it->second);
   }

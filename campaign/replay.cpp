@@ -7,6 +7,7 @@
 #include "logs/errors.h"
 #include "sim/errors.h"
 #include "sim/fdi_outcome.h"
+#include "sim/log_schema.h"
 
 namespace helisim::campaign {
 
@@ -15,14 +16,15 @@ LogFdiResult RunFdiOnLog(const logs::LogTable& log, const fdi::Bank& bank, const
   LogFdiResult res;
   const logs::RowRange rows = log.SelectTime(o.from_s, o.to_s);
   res.dt = log.CheckUniformTime(rows);
-  const Eigen::MatrixXd t = log.Columns({"t"}, rows);
+  const Eigen::MatrixXd t = log.Columns({sim::logcol::kTime}, rows);
   // the envelope's source decides the monitor's configuration, so it is looked at first
   Eigen::MatrixXd E;
-  if (log.Has("est_vel_x") && log.Has("est_roll")) {
-    E = log.Columns({"est_vel_x", "est_vel_y", "est_vel_z", "est_pitch", "est_roll"}, rows);
+  namespace col = sim::logcol;
+  if (log.Has(col::kEstVelX) && log.Has(col::kEstRoll)) {
+    E = log.Columns({col::kEstVelX, col::kEstVelY, col::kEstVelZ, col::kEstPitch, col::kEstRoll}, rows);
     res.envelope_source = "navigation estimate";
-  } else if (log.Has("vel_x") && log.Has("roll")) {
-    E = log.Columns({"vel_x", "vel_y", "vel_z", "pitch", "roll"}, rows);
+  } else if (log.Has(col::kVelX) && log.Has(col::kRoll)) {
+    E = log.Columns({col::kVelX, col::kVelY, col::kVelZ, col::kPitch, col::kRoll}, rows);
     res.envelope_source = "true state";
   } else {
     res.envelope_source = "none (the log has neither est_vel_*/est_roll/est_pitch nor vel_*/roll/pitch)";
@@ -64,21 +66,20 @@ LogFdiResult RunFdiOnLog(const logs::LogTable& log, const fdi::Bank& bank, const
   };
   std::vector<Fresh> fresh;
   for (sensors::Group g : {sensors::kGroupGps, sensors::kGroupMag, sensors::kGroupBaro, sensors::kGroupSonar}) {
-    const std::string col = std::string(sensors::GroupName(g)) + "_new";
-    if (log.Has(col)) fresh.push_back({g, log.Columns({col}, rows).row(0)});
+    const std::string name = sim::logcol::Fresh(g);
+    if (log.Has(name)) fresh.push_back({g, log.Columns({name}, rows).row(0)});
   }
 
   sensors::FaultInjector injector(o.inject, res.dt, o.seed);
   const std::vector<int> faulty = sim::FaultyChannels(o.inject);
   const bool stat_cols = cfg.detector.type != fdi::DetectorType::kThreshold;
-  std::vector<sim::LogColumn> cols = {{"t", "s", "time of the sample (the log's t)"}};
+  // the columns of log.csv it shares, as log.csv declares them (sim/log_schema.h)
+  std::vector<sim::LogColumn> cols = {{sim::logcol::kTime, "s", "time of the sample (the log's t)"}};
   for (const auto& n : monitor.input_names())
     cols.push_back({n, "", "input in force when the row's samples were taken"});
-  for (const auto& n : present_names) cols.push_back({n, "", "recorded channel, after the injected faults"});
-  for (int c : faulty)
-    cols.push_back({std::string("fault_") + sensors::ChannelName(static_cast<sensors::Channel>(c)), "0/1",
-                    "injected fault active"});
-  sim::AppendFdiLogColumns(res.residual_channels, stat_cols, &cols);
+  for (int c : present) cols.push_back(sim::SensorColumn(static_cast<sensors::Channel>(c)));
+  for (int c : faulty) cols.push_back(sim::FaultColumn(static_cast<sensors::Channel>(c)));
+  sim::AppendFdiColumns(res.residual_channels, stat_cols, &cols);
   if (o.log) o.log->Begin(cols);
   std::vector<double> row(cols.size());
 
@@ -117,7 +118,7 @@ LogFdiResult RunFdiOnLog(const logs::LogTable& log, const fdi::Bank& bank, const
       for (Eigen::Index j = 0; j < U.rows(); ++j) row[i++] = U(j, k);
       for (int c : present) row[i++] = rd.value[c];
       for (int c : faulty) row[i++] = labels[c];
-      sim::WriteFdiLogValues(monitor, stat_cols, &row, &i);
+      sim::WriteFdiValues(monitor, stat_cols, &row, &i);
       o.log->Row(row);
     }
   }

@@ -124,30 +124,6 @@ void FdiTrace::Outcomes(const std::vector<sensors::FaultSpec>& faults, double t0
   }
 }
 
-void AppendFdiLogColumns(const std::vector<std::string>& residual_channels, bool with_statistic,
-                         std::vector<LogColumn>* columns) {
-  for (const auto& ch : residual_channels) {
-    columns->push_back({"res_" + ch, "-", "FDI residual R_k (seed paper eq. 4.1) of the channel at t"});
-    if (with_statistic)
-      columns->push_back(
-          {"stat_" + ch, "-", "FDI detector statistic of the channel at t (compared with its threshold)"});
-    columns->push_back(
-        {"alarm_" + ch, "0/1/2", "FDI state of the channel at t: 0 none, 1 warning (outside the envelope), 2 alarm"});
-  }
-  columns->push_back({"fdi_envelope", "0/1", "1 while the vehicle is inside the identification envelope"});
-}
-
-void WriteFdiLogValues(const fdi::FdiMonitor& monitor, bool with_statistic, std::vector<double>* row, size_t* i) {
-  const bool have = monitor.samples() > 0;
-  for (size_t r = 0; r < monitor.residual_channels().size(); ++r) {
-    const auto e = static_cast<Eigen::Index>(r);
-    (*row)[(*i)++] = have ? monitor.residual()[e] : std::nan("");
-    if (with_statistic) (*row)[(*i)++] = have ? monitor.statistic()[e] : std::nan("");
-    (*row)[(*i)++] = have ? static_cast<double>(monitor.alarm()[r]) : 0.0;
-  }
-  (*row)[(*i)++] = monitor.inside_envelope() ? 1.0 : 0.0;
-}
-
 std::string FdiOutcomeJson(const std::vector<FaultOutcome>& faults,
                            const std::vector<ChannelFalseAlarms>& false_alarms) {
   auto num = [](double v) { return std::isfinite(v) ? common::FormatDouble(v) : std::string("null"); };

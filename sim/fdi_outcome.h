@@ -23,9 +23,29 @@
 #include "sensors/faults.h"
 #include "sensors/measurement.h"
 #include "sim/log.h"
-#include "sim/run.h"
+#include "sim/outcome.h"
 
 namespace helisim::sim {
+
+/// What the FDI monitor made of one injected fault (summary.json `faults`).
+struct FaultOutcome {
+  std::string channel;             ///< the faulty channel
+  std::string type;                ///< stuck, drift, multiplicative, ...
+  double onset_s = 0.0;            ///< s
+  double end_s = 0.0;              ///< s (the run's end when the fault lasts)
+  bool detected = false;           ///< an alarm (level 2) on `channel` raised in [onset, end]
+  std::string detected_by;         ///< channel isolated by the first alarm raised in [onset, end] ("" if
+                                   ///< none); an alarm standing since before the onset does not count
+  double detection_time_s = -1.0;  ///< s from onset to the first alarm on `channel` (-1 if none)
+  double peak_statistic = 0.0;     ///< max persistent statistic of `channel` in [onset, end] (ROC)
+};
+
+/// Alarms on a residual channel while that channel had no active fault (summary.json `false_alarms`).
+struct ChannelFalseAlarms {
+  std::string channel;
+  int count = 0;
+  double peak_statistic = 0.0;  ///< max persistent statistic while the channel had no active fault
+};
 
 /// s after the end of a fault on a channel during which an alarm on it is not a false alarm.
 constexpr double kFaultEndGrace = 2.0;
@@ -54,14 +74,6 @@ class FdiTrace {
   std::vector<std::vector<uint8_t>> label_;  // [channel][sample]
   long samples_ = 0;
 };
-
-/// The FDI columns of a log, shared by the loop and `helisim fdi`: per residual channel res_<ch>,
-/// stat_<ch> (with `with_statistic`, i.e. CUSUM or GLR) and alarm_<ch>; then fdi_envelope.
-void AppendFdiLogColumns(const std::vector<std::string>& residual_channels, bool with_statistic,
-                         std::vector<LogColumn>* columns);
-/// Writes those columns' values after monitor.Step() into row[*i ...] and advances *i; before the
-/// first Step() the residuals and statistics are NaN and the alarms 0.
-void WriteFdiLogValues(const fdi::FdiMonitor& monitor, bool with_statistic, std::vector<double>* row, size_t* i);
 
 /// The "faults" and "false_alarms" members of summary.json (two JSON members, no braces, indented
 /// by two spaces, no trailing comma).

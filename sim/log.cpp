@@ -8,35 +8,6 @@
 
 namespace helisim::sim {
 
-const std::vector<LogColumn>& LogColumns() {
-  static const std::vector<LogColumn> cols = {
-      {"t", "s", "time of the tick"},
-      {"u_col", "rad", "collective pitch in force at t (applied over the interval ending at t), saturated"},
-      {"u_lat", "rad", "lateral cyclic in force at t, saturated (+ rolls right)"},
-      {"u_lon", "rad", "longitudinal cyclic in force at t, saturated (+ pitches nose up)"},
-      {"u_ped", "rad", "tail rotor pitch command in force at t, saturated"},
-      {"pos_x", "m", "true c.g. position, north (world NED)"},
-      {"pos_y", "m", "true c.g. position, east (world NED)"},
-      {"pos_z", "m", "true c.g. position, down (world NED; altitude = -pos_z)"},
-      {"vel_x", "m/s", "true velocity over ground, north (world NED)"},
-      {"vel_y", "m/s", "true velocity over ground, east (world NED)"},
-      {"vel_z", "m/s", "true velocity over ground, down (world NED)"},
-      {"roll", "rad", "true roll angle (ZYX Euler angles of body FRD in NED)"},
-      {"pitch", "rad", "true pitch angle (+ nose up)"},
-      {"yaw", "rad", "true yaw (heading) angle, (-pi, pi], 0 = north, + clockwise seen from above"},
-      {"p", "rad/s", "true body roll rate (FRD)"},
-      {"q", "rad/s", "true body pitch rate (FRD)"},
-      {"r", "rad/s", "true body yaw rate (FRD)"},
-      {"a1", "rad", "longitudinal tip-path-plane flapping (+ disc tilted aft)"},
-      {"b1", "rad", "lateral tip-path-plane flapping (+ disc tilted right)"},
-      {"omega_rotor", "rad/s", "main rotor speed"},
-      {"wind_x", "m/s", "air-mass velocity at the vehicle, north (world NED), held over the interval ending at t"},
-      {"wind_y", "m/s", "air-mass velocity at the vehicle, east (world NED)"},
-      {"wind_z", "m/s", "air-mass velocity at the vehicle, down (world NED)"},
-  };
-  return cols;
-}
-
 CsvLogWriter::CsvLogWriter(const std::string& path) : path_(path) {
   // the file is created by Begin(), when the run has been set up: a run that fails before it
   // starts leaves no empty log behind

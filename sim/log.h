@@ -11,14 +11,13 @@
 
 namespace helisim::sim {
 
+/// A column's declaration: its name in the header, its unit and its meaning (sim/log_schema.h
+/// declares log.csv's).
 struct LogColumn {
   std::string name;
   std::string unit;
   std::string doc;
 };
-
-/// The columns of log.csv, in order (the README's column table is generated from the same list).
-const std::vector<LogColumn>& LogColumns();
 
 /// Receives rows as the run produces them.
 class LogSink {

@@ -1,17 +1,8 @@
 #pragma once
 /// \file
-/// One closed-loop run of a scenario. A run is a pure function of its Scenario (which holds the
-/// seed): no clock, no global state.
-///
-/// One control tick k (t_k = k / control_rate), always in this order:
-///   1. sensors sample the true state x_k (noise, then faults)
-///   2. the navigation filter updates (or, with navigation.source: truth, the truth passes through)
-///   3. the FDI bank steps on u_{k-1} and these samples                  [issue "Detect it"]
-///   4. safety limits are checked on x_k (a breach ends the run with its status)
-///   5. the controller and the manoeuvres set u_k; the wind model steps to the wind over [t_k, t_k+1)
-///   6. the integrator integrates from t_k to t_{k+1} with u_k and that wind held
-///   7. the logger writes row k: t_k, u_{k-1} (the input in force at t_k), x_k, the wind at t_k
-/// The last tick (t_N = duration) does steps 1-4 and 7 only.
+/// One closed-loop run of a scenario: sim/loop.h flies it (the stages of the tick and their order
+/// are documented there); Run is the driver that turns the loop's record into a RunResult. A run
+/// is a pure function of its Scenario (which holds the seed): no clock, no global state.
 
 #include <atomic>
 #include <string>
@@ -20,53 +11,11 @@
 #include "fdi/calibrate.h"
 #include "sim/integrator.h"
 #include "sim/log.h"
+#include "sim/loop.h"
+#include "sim/outcome.h"
 #include "sim/scenario.h"
 
 namespace helisim::sim {
-
-enum class RunStatus { kCompleted, kCrashed, kDiverged, kIntegratorFailure, kInterrupted };
-std::string RunStatusName(RunStatus status);
-
-/// Wall time spent in each stage of the tick (s), for the bench mode.
-struct StageTimes {
-  double sensors = 0.0;
-  double navigation = 0.0;
-  double control = 0.0;
-  double wind = 0.0;
-  double integrate = 0.0;
-  double log = 0.0;
-  double fdi = 0.0;
-  double other = 0.0;
-};
-
-/// A line of events.csv: fault onsets and ends, touchdowns and lift-offs, the final status.
-struct RunEvent {
-  double t = 0.0;
-  std::string kind;
-  std::string channel;
-  std::string detail;
-};
-
-/// What the FDI monitor made of one injected fault (summary.json `faults`).
-struct FaultOutcome {
-  std::string channel;             ///< the faulty channel
-  std::string type;                ///< stuck, drift, multiplicative, ...
-  double onset_s = 0.0;            ///< s
-  double end_s = 0.0;              ///< s (the run's end when the fault lasts)
-  bool detected = false;           ///< an alarm (level 2) on `channel` raised in [onset, end]
-  std::string detected_by;         ///< channel isolated by the first alarm raised in [onset, end] ("" if
-                                   ///< none); an alarm standing since before the onset does not count
-  double detection_time_s = -1.0;  ///< s from onset to the first alarm on `channel` (-1 if none)
-  double peak_statistic = 0.0;     ///< max persistent statistic of `channel` in [onset, end] (ROC)
-};
-
-/// Alarms on a residual channel while that channel had no active fault (summary.json `false_alarms`).
-struct ChannelFalseAlarms {
-  std::string channel;
-  int count = 0;
-  double peak_statistic = 0.0;  ///< max persistent statistic while the channel had no active fault
-};
-
 struct RunResult {
   RunStatus status = RunStatus::kCompleted;
   double status_time = 0.0;     ///< s, when the status was decided (end time for completed)
@@ -97,9 +46,6 @@ struct RunOptions {
   fdi::ThresholdCalibrator* calibrator = nullptr;
 };
 
-/// The columns of this scenario's log.csv: the state columns of LogColumns(), the sensor
-/// readings, the fresh flags, the navigation estimate, and fault_<channel> for every faulty channel.
-std::vector<LogColumn> LogColumnsFor(const Scenario& scenario);
 /// Channels (sensors::Channel) that some fault of the scenario (or of the list) targets, in channel order.
 std::vector<int> FaultyChannels(const Scenario& scenario);
 std::vector<int> FaultyChannels(const std::vector<sensors::FaultSpec>& faults);

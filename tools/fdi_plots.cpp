@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "sim/log_schema.h"
 #include "tools/plot.h"
 
 namespace helisim::tools {
@@ -30,7 +31,7 @@ double ThresholdOf(const std::vector<fdi::ChannelThreshold>& thresholds, const s
 }
 
 std::string StatColumn(const sim::MemoryLog& log, const std::string& ch) {
-  return log.Has("stat_" + ch) ? "stat_" + ch : "res_" + ch;
+  return log.Has(sim::logcol::Statistic(ch)) ? sim::logcol::Statistic(ch) : sim::logcol::Residual(ch);
 }
 
 }  // namespace
@@ -42,7 +43,7 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
                                        const std::string& tag) {
   std::vector<std::string> paths;
   if (log.rows() == 0 || channels.empty()) return paths;
-  const std::vector<double>& t = log.Column("t");
+  const std::vector<double>& t = log.Column(sim::logcol::kTime);
   for (const auto& ch : channels) {
     if (fdi::IsCollapseResidual(ch)) continue;  // drawn with its channel
     std::vector<const sim::FaultOutcome*> mine;
@@ -53,7 +54,7 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
       if (f.channel == ch) fa = f.count;
     if (mine.empty() && fa == 0) continue;
     const std::string col = StatColumn(log, ch);
-    const bool is_stat = col.rfind("stat_", 0) == 0;
+    const bool is_stat = col == sim::logcol::Statistic(ch);
     plot::Figure fig;
     fig.title = "FDI on " + ch + tag;
     plot::Panel a;
@@ -73,17 +74,17 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
     b.xlabel = "t (s)";
     b.ylabel = "state (-)";
     plot::Series flag;
-    flag.label = "alarm_" + ch;
+    flag.label = sim::logcol::Alarm(ch);
     flag.x = t;
-    flag.y = log.Column("alarm_" + ch);
+    flag.y = log.Column(sim::logcol::Alarm(ch));
     flag.style = plot::Style::kStep;
     flag.color = 3;
     b.series.push_back(flag);
-    if (log.Has("fdi_envelope")) {
+    if (log.Has(sim::logcol::kFdiEnvelope)) {
       plot::Series env;
       env.label = "inside envelope";
       env.x = t;
-      env.y = log.Column("fdi_envelope");
+      env.y = log.Column(sim::logcol::kFdiEnvelope);
       env.style = plot::Style::kStep;
       env.color = 2;
       env.dashed = true;
@@ -105,7 +106,7 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
     fig.panels = {a, b};
     // the channel's frozen-sensor twin, when the monitor has one
     const std::string flat = ch + fdi::kCollapseSuffix;
-    if (log.Has("res_" + flat)) {
+    if (log.Has(sim::logcol::Residual(flat))) {
       plot::Panel c;
       c.title = "(c) frozen-sensor residual " + flat + ": 1 / (energy averaged over the collapse window)";
       const double hf = ThresholdOf(thresholds, flat);
@@ -127,9 +128,9 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
       c.vlines = b.vlines;
       fig.panels.push_back(c);
       plot::Series flat_alarm;
-      flat_alarm.label = "alarm_" + flat;
+      flat_alarm.label = sim::logcol::Alarm(flat);
       flat_alarm.x = t;
-      flat_alarm.y = log.Column("alarm_" + flat);
+      flat_alarm.y = log.Column(sim::logcol::Alarm(flat));
       flat_alarm.style = plot::Style::kStep;
       flat_alarm.color = 5;
       flat_alarm.dashed = true;

@@ -3,16 +3,19 @@
 #include <cmath>
 
 #include "sensors/measurement.h"
+#include "sim/log_schema.h"
 #include "tools/plot.h"
 
 namespace helisim::tools {
 namespace {
 
+namespace logcol = sim::logcol;
+
 plot::Series Line(const sim::MemoryLog& log, const std::string& col, const std::string& label, double scale = 1.0,
                   plot::Style style = plot::Style::kLine) {
   plot::Series s;
   s.label = label;
-  s.x = log.Column("t");
+  s.x = log.Column(logcol::kTime);
   s.y = log.Column(col);
   if (scale != 1.0)
     for (double& v : s.y) v *= scale;
@@ -62,21 +65,21 @@ std::vector<std::string> WriteRunPlots(const sim::Scenario& sc, const sim::Memor
     h.title = "horizontal";
     h.xlabel = "t (s)";
     h.ylabel = "velocity (m/s)";
-    h.series = {Line(log, "vel_x", "vel_x north"), Line(log, "vel_y", "vel_y east")};
+    h.series = {Line(log, logcol::kVelX, "vel_x north"), Line(log, logcol::kVelY, "vel_y east")};
     h.shades = shades;
     plot::Panel v;
     v.title = "vertical";
     v.xlabel = "t (s)";
     v.ylabel = "velocity (m/s)";
-    v.series = {Line(log, "vel_z", "vel_z down")};
+    v.series = {Line(log, logcol::kVelZ, "vel_z down")};
     v.series[0].color = 2;
     v.shades = shades;
     plot::Panel w;
     w.title = "wind at the vehicle";
     w.xlabel = "t (s)";
     w.ylabel = "air velocity (m/s)";
-    w.series = {Line(log, "wind_x", "wind_x north"), Line(log, "wind_y", "wind_y east"),
-                Line(log, "wind_z", "wind_z down")};
+    w.series = {Line(log, logcol::kWindX, "wind_x north"), Line(log, logcol::kWindY, "wind_y east"),
+                Line(log, logcol::kWindZ, "wind_z down")};
     f.panels = {h, v, w};
     paths.push_back(dir + "/velocities.png");
     plot::SavePng(f, paths.back());
@@ -88,26 +91,26 @@ std::vector<std::string> WriteRunPlots(const sim::Scenario& sc, const sim::Memor
     a.title = "attitude (ZYX Euler)";
     a.xlabel = "t (s)";
     a.ylabel = "angle (deg)";
-    a.series = {Line(log, "roll", "roll", deg), Line(log, "pitch", "pitch", deg)};
+    a.series = {Line(log, logcol::kRoll, "roll", deg), Line(log, logcol::kPitch, "pitch", deg)};
     a.shades = shades;
     plot::Panel y;
     y.title = "heading";
     y.xlabel = "t (s)";
     y.ylabel = "yaw (deg)";
-    y.series = {Line(log, "yaw", "yaw", deg)};
+    y.series = {Line(log, logcol::kYaw, "yaw", deg)};
     y.series[0].color = 2;
     y.shades = shades;
     plot::Panel r;
     r.title = "body rates (FRD)";
     r.xlabel = "t (s)";
     r.ylabel = "rate (deg/s)";
-    r.series = {Line(log, "p", "p", deg), Line(log, "q", "q", deg), Line(log, "r", "r", deg)};
+    r.series = {Line(log, logcol::kP, "p", deg), Line(log, logcol::kQ, "q", deg), Line(log, logcol::kR, "r", deg)};
     r.shades = shades;
     plot::Panel fl;
     fl.title = "tip-path-plane flapping";
     fl.xlabel = "t (s)";
     fl.ylabel = "angle (deg)";
-    fl.series = {Line(log, "a1", "a1 longitudinal", deg), Line(log, "b1", "b1 lateral", deg)};
+    fl.series = {Line(log, logcol::kA1, "a1 longitudinal", deg), Line(log, logcol::kB1, "b1 lateral", deg)};
     fl.shades = shades;
     f.panels = {a, y, r, fl};
     paths.push_back(dir + "/attitude.png");
@@ -120,20 +123,20 @@ std::vector<std::string> WriteRunPlots(const sim::Scenario& sc, const sim::Memor
     h.title = "horizontal position";
     h.xlabel = "t (s)";
     h.ylabel = "position (m)";
-    h.series = {Line(log, "pos_x", "pos_x north"), Line(log, "pos_y", "pos_y east")};
+    h.series = {Line(log, logcol::kPosX, "pos_x north"), Line(log, logcol::kPosY, "pos_y east")};
     h.shades = shades;
     plot::Panel alt;
     alt.title = "altitude";
     alt.xlabel = "t (s)";
     alt.ylabel = "-pos_z (m)";
-    alt.series = {Line(log, "pos_z", "altitude = -pos_z", -1.0)};
+    alt.series = {Line(log, logcol::kPosZ, "altitude = -pos_z", -1.0)};
     alt.series[0].color = 2;
     alt.shades = shades;
     plot::Panel om;
     om.title = "main rotor speed";
     om.xlabel = "t (s)";
     om.ylabel = "omega (rad/s)";
-    om.series = {Line(log, "omega_rotor", "omega_rotor")};
+    om.series = {Line(log, logcol::kOmegaRotor, "omega_rotor")};
     om.series[0].color = 3;
     f.panels = {h, alt, om};
     paths.push_back(dir + "/position.png");
@@ -146,7 +149,7 @@ std::vector<std::string> WriteRunPlots(const sim::Scenario& sc, const sim::Memor
     for (const auto& f : sc.faults) {
       for (sensors::Channel c : sensors::ResolveTarget(f.target)) {
         if (sensors::ChannelName(c) != channel) continue;
-        const double t_end = log.Column("t").back();  // a run may end early
+        const double t_end = log.Column(logcol::kTime).back();  // a run may end early
         if (f.start > t_end) continue;
         const double end = std::min(t_end, f.start + f.duration);
         sh.push_back({f.start, end, sh.empty() ? std::string("fault: ") + sensors::FaultTypeName(f.type) : ""});
@@ -176,30 +179,35 @@ std::vector<std::string> WriteRunPlots(const sim::Scenario& sc, const sim::Memor
     plot::SavePng(f, paths.back());
   };
   sensor_figure("IMU: gyros and accelerometers (sensor frame)",
-                {{"gyro_x", "p"}, {"gyro_y", "q"}, {"gyro_z", "r"}, {"acc_x", ""}, {"acc_y", ""}, {"acc_z", ""}},
+                {{"gyro_x", logcol::kP},
+                 {"gyro_y", logcol::kQ},
+                 {"gyro_z", logcol::kR},
+                 {"acc_x", ""},
+                 {"acc_y", ""},
+                 {"acc_z", ""}},
                 "sensors_imu.png");
   sensor_figure("Magnetometer", {{"mag_x", ""}, {"mag_y", ""}, {"mag_z", ""}}, "sensors_mag.png");
   sensor_figure("DGPS antenna (local NED)",
-                {{"gps_x", "pos_x"},
-                 {"gps_y", "pos_y"},
-                 {"gps_z", "pos_z"},
-                 {"gps_vx", "vel_x"},
-                 {"gps_vy", "vel_y"},
-                 {"gps_vz", "vel_z"}},
+                {{"gps_x", logcol::kPosX},
+                 {"gps_y", logcol::kPosY},
+                 {"gps_z", logcol::kPosZ},
+                 {"gps_vx", logcol::kVelX},
+                 {"gps_vy", logcol::kVelY},
+                 {"gps_vz", logcol::kVelZ}},
                 "sensors_gps.png");
-  sensor_figure("Sonar, rotor speed, barometric altitude", {{"sonar", ""}, {"rpm", "omega_rotor"}, {"baro_alt", ""}},
-                "sensors_other.png");
+  sensor_figure("Sonar, rotor speed, barometric altitude",
+                {{"sonar", ""}, {"rpm", logcol::kOmegaRotor}, {"baro_alt", ""}}, "sensors_other.png");
   {
     plot::Figure f;
     f.title = "Navigation estimate against the truth" + tag;
-    const std::pair<const char*, const char*> pairs[] = {{"roll", "est_roll"},   {"pitch", "est_pitch"},
-                                                         {"yaw", "est_yaw"},     {"pos_x", "est_pos_x"},
-                                                         {"pos_y", "est_pos_y"}, {"pos_z", "est_pos_z"}};
+    const std::pair<const char*, const char*> pairs[] = {
+        {logcol::kRoll, logcol::kEstRoll}, {logcol::kPitch, logcol::kEstPitch}, {logcol::kYaw, logcol::kEstYaw},
+        {logcol::kPosX, logcol::kEstPosX}, {logcol::kPosY, logcol::kEstPosY},   {logcol::kPosZ, logcol::kEstPosZ}};
     for (const auto& [truth, est] : pairs) {
       plot::Panel p;
       p.title = std::string(est) + " - " + truth;
       p.xlabel = "t (s)";
-      const bool angle = std::string(truth).find("pos") == std::string::npos;
+      const bool angle = std::string(truth).find("pos") == std::string::npos;  // pos_x, pos_y, pos_z
       p.ylabel = angle ? "error (deg)" : "error (m)";
       plot::Series e = Line(log, est, std::string("estimation error"), angle ? deg : 1.0);
       const auto& tr = log.Column(truth);
