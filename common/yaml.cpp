@@ -149,6 +149,18 @@ bool YamlMap::Has(const std::string& key) const {
   return n.IsDefined() && !n.IsNull();
 }
 
+bool YamlMap::Overridden(const std::string& key) const {
+  if (!overrides_) return false;
+  const std::string kp = KeyPath(key);
+  for (const auto& kv : overrides_->values) {
+    const std::string& k = kv.first;
+    if (k == kp ||
+        (k.size() > kp.size() && k.compare(0, kp.size(), kp) == 0 && (k[kp.size()] == '.' || k[kp.size()] == '[')))
+      return true;
+  }
+  return false;
+}
+
 bool YamlMap::IsList(const std::string& key) const { return Get(key).IsSequence(); }
 bool YamlMap::IsScalar(const std::string& key) const { return Get(key).IsScalar(); }
 std::vector<std::string> YamlMap::Keys() const {

@@ -43,6 +43,9 @@ class YamlMap {
   static YamlMap LoadString(const std::string& text, const std::string& name, const Overrides* overrides = nullptr);
 
   bool Has(const std::string& key) const;
+  /// Some key-path override names `key` or a key inside it (`fdi.detector.type` for `detector` of
+  /// the fdi map): the value is the user's even where the file does not give it.
+  bool Overridden(const std::string& key) const;
   /// The value of `key` is a YAML list.
   bool IsList(const std::string& key) const;
   /// The value of `key` is a scalar (a number or a string, e.g. a file name).

@@ -13,8 +13,8 @@ initial:
   altitude: 20           # m above the ground
   heading_deg: 0
 integrator:
-  method: arkode_erk     # see README "Integrator choice" for the measurement behind this
-  rtol: 1.0e-4          # Dormand-Prince 5(4): one step per tick, see README
+  method: arkode_erk     # see docs/model.md "Integrator choice" for the measurement behind this
+  rtol: 1.0e-4          # Dormand-Prince 5(4): one step per tick, see docs/model.md
   atol: 1.0e-6
 wind:
   mean_speed: 3.0        # m/s

@@ -1,5 +1,5 @@
 #!/bin/bash
-# The README's "What the bank detects" table: for every method (bank), seed, fault kind and channel,
+# The "What the bank detects" table of docs/fdi.md: for every method (bank), seed, fault kind and channel,
 # one 60 s flight (one 3211 per channel, the fault from 41 s for 10 s during the pedal 3211, navigation
 # on the truth) through `helisim run`, then one table in the shape of the seed paper's Tables 1-5.
 # Usage, from the top of the repository after a build: bash scripts/fdi_tables.sh [helisim] [outdir]

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How much of a constant sensor offset b stays in each dedicated observer's one-step error once it
 has settled: e_ss = (1 - C (I - A + K C)^-1 K) b, for every single-output model of a bank file
-(the README's "What the bank detects", drift faults). Scaled units; the ratio is unit-free.
+(docs/fdi.md, "What the bank detects", drift faults). Scaled units; the ratio is unit-free.
 Usage: python3 scripts/observer_bias.py scenarios/banks/okid.yaml   (python3 only, no packages)"""
 import json
 import sys

@@ -2,7 +2,7 @@
 # "Read real logs": import, list, identify, validate and (ALFA, SITL quad) FDI on the three logs of
 # ../shared/data that nobody on the project wrote: the ALFA Carbon-Z flight (engine failure), the real
 # PX4 VTOL "hop" (sample_log_small.ulg) and the PX4 SITL quadrotor (sample_px4_events.ulg).
-# Runs exactly the commands the README's findings rest on and prints the key numbers.
+# Runs exactly the commands docs/real-logs.md's findings rest on and prints the key numbers.
 #
 # Usage, from anywhere: bash scripts/real_logs_check.sh [helisim] [outdir]
 #   helisim  default: build/tools/helisim of this repository, else `helisim` on the PATH

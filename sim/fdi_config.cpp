@@ -93,7 +93,8 @@ void ReadFdiSection(common::YamlMap m, double sample_dt, FdiSection* out, const 
   }
   fdi::MonitorConfig& c = f.monitor;
   c.structure = fdi::ParseBankStructure(m.Choice("structure", "dedicated", {"dedicated", "global", "generalized"}));
-  const bool explicit_detector = m.Has("detector");
+  // the detector is the user's when the file or an override (a campaign parameter) gives it
+  const bool explicit_detector = m.Has("detector") || m.Overridden("detector");
   c.detector = ReadDetector(m.Map("detector"), c.detector);
   c.warmup_s = m.Number("warmup", c.warmup_s, 0.0, 1e6, "s");
   c.clear_s = m.Number("clear", c.clear_s, 0.0, 1e6, "s");

@@ -8,7 +8,7 @@
 /// After an input change the integrator must forget the old right-hand side. A one-step method
 /// (ARKODE's explicit or implicit Runge-Kutta) restarts for free: ARKStepReset keeps the step size
 /// and discards only the first-same-as-last stage. A multistep method (CVODE's BDF or Adams) loses
-/// its history and starts again at order 1 with a small step: that is the cost the README measures.
+/// its history and starts again at order 1 with a small step: that is the cost docs/model.md measures.
 
 #include <memory>
 #include <stdexcept>

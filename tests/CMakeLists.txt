@@ -23,7 +23,7 @@ helisim_test_dir(campaign helisim_campaign)
 helisim_test_dir(tools helisim_cli helisim_opencv)
 add_dependencies(tools_tests helisim)  # the CLI tests run the built binary
 
-# The installed fdi package links into a project of its own (README "Using fdi/ in flight software").
+# The installed fdi package links into a project of its own (docs/fdi.md, "Using fdi/ in flight software").
 add_test(NAME fdi_package_find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(fdi_package_find_package PROPERTIES TIMEOUT 300)

@@ -385,7 +385,7 @@ TEST(LogImportShipped, AlfaFolderUnitsFramesAndClock) {
   std::size_t first = 0;
   while (first < fe.size() && fe[first] == 0.0) ++first;
   ASSERT_LT(first, fe.size());
-  EXPECT_NEAR(tl[first], 116.0, 3.0);  // README: engine failure at about 116 s
+  EXPECT_NEAR(tl[first], 116.0, 3.0);  // docs/real-logs.md: engine failure at about 116 s
   const auto seg = DetectAirborne(log, m.airborne);
   ASSERT_FALSE(seg.empty());
   EXPECT_GT(seg.front().to_s - seg.front().from_s, 100.0);

@@ -65,7 +65,7 @@ TEST(ClosedLoop, HoverHeldInModerateTurbulenceForThreeMinutes) {
   ASSERT_EQ(r.status, RunStatus::kCompleted) << r.status_reason;
   EXPECT_LT(r.controller_spectral_radius, 1.0);
   EXPECT_GT(r.controller_min_damping, 0.4) << "roll-flap and pitch-flap modes well damped on the full model";
-  // the stated box (README): within 2 m horizontally and 1 m vertically, 10 deg of heading
+  // the stated box (docs/model.md): within 2 m horizontally and 1 m vertically, 10 deg of heading
   const size_t settle = 500;  // 5 s
   EXPECT_LT(MaxAbs(log.Column("pos_x"), settle), 2.0);
   EXPECT_LT(MaxAbs(log.Column("pos_y"), settle), 2.0);

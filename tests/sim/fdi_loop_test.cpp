@@ -79,7 +79,7 @@ TEST_P(FdiFaultMatrix, DetectedAndIsolatedOnEachChannel) {
     // isolation: while the fault is active no other channel raises an alarm
     EXPECT_EQ(OtherAlarms(r, ch, 41.0, 51.0), 0);
     if (c.miss.count(ch)) {
-      EXPECT_FALSE(f.detected) << "a known miss is detected now: update the README figures and this list";
+      EXPECT_FALSE(f.detected) << "a known miss is detected now: update docs/fdi.md and this list";
       continue;
     }
     EXPECT_TRUE(f.detected);
@@ -193,6 +193,23 @@ TEST(FdiLoop, BadFdiSectionsNameTheKey) {
   t = good;
   t.replace(t.find("collapse_window: 1.0"), 20, "collapse_window: 1.0\n  envelope: {max_roll_deg: -3}");
   fails(t, "fdi.envelope.max_roll_deg");
+}
+
+// A detector given by a key-path override (a campaign parameter) is the user's as much as one in
+// the file: it must agree with the thresholds file, not be replaced by the file's silently.
+TEST(FdiLoop, ADetectorOverrideIsCheckedAgainstTheThresholdsFile) {
+  const std::string path = TempPath("override_detector.yaml");
+  std::ofstream(path) << ScenarioText("", 1);
+  ScenarioOverrides o;
+  o.key_paths.values = {{"fdi.detector.type", "cusum"}};
+  try {
+    LoadScenario(path, o);
+    ADD_FAILURE() << "the override was dropped for the file's detector";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("calibrated for the detector"), std::string::npos) << e.what();
+  }
+  o.key_paths.values = {{"fdi.detector.persistence", "1"}};  // the file's own value: fine
+  EXPECT_EQ(LoadScenario(path, o).fdi.monitor.detector.type, fdi::DetectorType::kThreshold);
 }
 
 }  // namespace

@@ -87,7 +87,7 @@ TEST(Integrator, EveryMethodMatchesTheExactSolutionAcrossInputChanges) {
     const Outcome o = Fly(m, 1e-8);
     // state magnitude is O(1): an error of 1e-5 means the tolerance was respected. ARKODE's DIRK
     // (default SDIRK 5(3)4, dense Newton) keeps an error near 1e-3 on this lightly damped 20 rad/s
-    // oscillator whatever rtol is (a known limitation, README "Integrator choice"), so it gets its
+    // oscillator whatever rtol is (a known limitation, docs/model.md "Integrator choice"), so it gets its
     // measured bound: it is not the default and not recommended.
     const double bound = m == IntegratorMethod::kArkodeDirk ? 2e-3 : 1e-5;
     EXPECT_LT(o.max_error, bound) << IntegratorMethodName(m);

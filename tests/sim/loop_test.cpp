@@ -130,7 +130,7 @@ TEST(Loop, FlyingIntoAnObstacleIsACrash) {
 }
 
 TEST(Loop, TheNavigationFilterHoldsHoverAsWellAsTheTruth) {
-  // the stated margin (README): within 0.5 m of the truth-fed hover's largest excursion
+  // the stated margin (docs/sensors-and-faults.md): within 0.5 m of the truth-fed hover's largest excursion
   MemoryLog nav_log, truth_log;
   const RunResult a = Fly(Default(90.0, {{"manoeuvres", "[]"}}), &nav_log);
   const RunResult b = Fly(Default(90.0, {{"manoeuvres", "[]"}, {"navigation.source", "truth"}}), &truth_log);

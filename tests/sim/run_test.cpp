@@ -154,7 +154,7 @@ TEST(CsvLog, UnwritablePathThrows) {
 }
 
 TEST(Run, DefaultIntegratorMatchesATightReferenceOnTheHelicopter) {
-  // the measurement behind the default (README "Integrator choice"), on 10 s of turbulent hover
+  // the measurement behind the default (docs/model.md "Integrator choice"), on 10 s of turbulent hover
   // with a collective 3211: Dormand-Prince 5(4) at rtol 1e-4 against the same at rtol 1e-12
   // navigation on the truth: the sensors' quantization would turn a 1e-12 difference of the state
   // into a one-LSB step and the closed loop would carry it; this measures the integrator alone

@@ -3,7 +3,7 @@
 // of the six IMU channels on seed 1 and validate it on seed 2 through the built `helisim` binary.
 //
 // Thresholds (one-step-ahead VAF on seed 2) sit below the values measured with the default p = 20
-// (README "Identification"): gyro_x 97.6, gyro_y 94.4, gyro_z 94.8, acc_x 85.2, acc_y 95.3,
+// (docs/identification.md): gyro_x 97.6, gyro_y 94.4, gyro_z 94.8, acc_x 85.2, acc_y 95.3,
 // acc_z 86.9 %. Before the order rule ignored the gap after the first Hankel singular value,
 // gyro_z got order 1 and -140 %, which this test rejects.
 #include <cmath>

@@ -1,4 +1,4 @@
-# A flight-software-like project that uses only the installed helisim FDI package (the README's example).
+# A flight-software-like project that uses only the installed helisim FDI package (docs/fdi.md's example).
 cmake_minimum_required(VERSION 3.22)
 project(fdi_consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
