@@ -83,7 +83,7 @@ void RunStep(benchmark::State& state, const Bank& bank, BankStructure structure)
   const EnvelopeSample env{};
   long k = 0;
   for (auto _ : state) {
-    mon.Step(U.col(k % kRecord), Y.col(k % kRecord), env);
+    benchmark::DoNotOptimize(mon.Step(U.col(k % kRecord), Y.col(k % kRecord), env));
     benchmark::DoNotOptimize(mon.persistent_statistic().data());
     ++k;
   }

@@ -101,15 +101,18 @@ LogFdiResult RunFdiOnLog(const logs::LogTable& log, const fdi::Bank& bank, const
     for (size_t j = 0; j < out_index.size(); ++j) y[static_cast<Eigen::Index>(j)] = rd.value[present[out_index[j]]];
     const fdi::EnvelopeSample env =
         E.size() ? fdi::MakeEnvelopeSample(E(0, k), E(1, k), E(2, k), E(3, k), E(4, k)) : fdi::EnvelopeSample{};
-    if (!y.allFinite()) {
-      for (size_t j = 0; j < out_index.size(); ++j)
-        if (!std::isfinite(y[static_cast<Eigen::Index>(j)]))
-          throw logs::NonFiniteError(log.origin() + ":" + std::to_string(log.LineOf(rows.begin + k)) + ": column " +
-                                     monitor.output_names()[j] + " is not finite after the injected faults");
+    const fdi::StepStatus status = monitor.Step(U.col(k), y, env);
+    if (status != fdi::StepStatus::kOk) {
+      // the log's columns were checked finite when read: what is left is a fault's doing
+      const int j = monitor.counters().last_rejection_index;
+      const std::string where = log.origin() + ":" + std::to_string(log.LineOf(rows.begin + k)) + ": ";
+      if (status == fdi::StepStatus::kRejectedNonFiniteOutput)
+        throw logs::NonFiniteError(where + "column " + monitor.output_names()[static_cast<size_t>(j)] +
+                                   " is not finite after the injected faults");
+      throw logs::NonFiniteError(where + "the monitor rejected the sample (" + fdi::StepStatusName(status) + ")");
     }
-    monitor.Step(U.col(k), y, env);
     if (o.calibrator) o.calibrator->Add(monitor.persistent_statistic(), monitor.residual());
-    for (auto& ev : monitor.TakeEvents()) res.events.push_back({tk, ev.kind, ev.channel, ev.detail});
+    sim::TakeMonitorEvents(&monitor, tk, &res.events);
     trace.Record(monitor, labels);
     if (o.log) {
       size_t i = 0;

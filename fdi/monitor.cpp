@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <stdexcept>
+#include <string>
 
+#include "common/format.h"
 #include "fdi/detector.h"
 #include "fdi/okid.h"
 
@@ -13,12 +15,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v;
-  return os.str();
-}
+// The numbers of messages and event details: 4 significant digits ("%.4g").
+std::string Num(double v) { return common::FormatSignificant(v, 4); }
 
 // One linear observer in predictor form on scaled deviations, predicting all of its model's outputs
 // and updating with a subset `used` of them:
@@ -260,6 +258,114 @@ CollapseSignal ParseCollapseSignal(const std::string& name) {
   throw MonitorConfigError("unknown collapse signal '" + name + "' (increment, error)");
 }
 
+const char* StepStatusName(StepStatus s) {
+  switch (s) {
+    case StepStatus::kOk:
+      return "ok";
+    case StepStatus::kRejectedWrongSize:
+      return "rejected_wrong_size";
+    case StepStatus::kRejectedNonFiniteInput:
+      return "rejected_non_finite_input";
+    case StepStatus::kRejectedNonFiniteOutput:
+      return "rejected_non_finite_output";
+    case StepStatus::kRejectedNonFiniteEnvelope:
+      return "rejected_non_finite_envelope";
+  }
+  return "?";
+}
+
+const char* EnvelopeLimitName(EnvelopeLimit l) {
+  switch (l) {
+    case EnvelopeLimit::kHorizontalSpeed:
+      return "horizontal speed";
+    case EnvelopeLimit::kVerticalSpeed:
+      return "vertical speed";
+    case EnvelopeLimit::kPitch:
+      return "pitch";
+    case EnvelopeLimit::kRoll:
+      return "roll";
+  }
+  return "?";
+}
+
+const char* EnvelopeLimitUnit(EnvelopeLimit l) {
+  return l == EnvelopeLimit::kHorizontalSpeed || l == EnvelopeLimit::kVerticalSpeed ? " m/s" : " rad";
+}
+
+const char* EventKindName(MonitorEventKind kind) {
+  switch (kind) {
+    case MonitorEventKind::kWarning:
+      return "fdi_warning";
+    case MonitorEventKind::kAlarm:
+      return "fdi_alarm";
+    case MonitorEventKind::kConfirmation:
+      return "fdi_confirmation";
+    case MonitorEventKind::kClear:
+      return "fdi_clear";
+    case MonitorEventKind::kWarningCleared:
+      return "fdi_warning_cleared";
+    case MonitorEventKind::kEnvelopeExit:
+      return "envelope_exit";
+    case MonitorEventKind::kEnvelopeEntry:
+      return "envelope_entry";
+  }
+  return "?";
+}
+
+std::string EventChannel(const MonitorEvent& event, const FdiMonitor& monitor) {
+  const auto& channels = monitor.residual_channels();
+  return event.residual >= 0 && static_cast<std::size_t>(event.residual) < channels.size()
+             ? channels[static_cast<std::size_t>(event.residual)]
+             : std::string();
+}
+
+std::string EventDetail(const MonitorEvent& event, const FdiMonitor& monitor) {
+  const MonitorConfig& config = monitor.config();
+  // the violated limits, e.g. "horizontal speed 12 m/s > 10 m/s, roll 0.2 rad > 0.1745 rad"
+  auto violated = [&]() {
+    std::string v;
+    for (int i = 0; i < kNumEnvelopeLimits; ++i) {
+      const auto l = static_cast<EnvelopeLimit>(i);
+      if (!event.violates(l)) continue;
+      v += (v.empty() ? "" : ", ") + std::string(EnvelopeLimitName(l)) + " " + Num(event.envelope_value[i]) +
+           EnvelopeLimitUnit(l) + " > " + Num(event.envelope_limit[i]) + EnvelopeLimitUnit(l);
+    }
+    return v;
+  };
+  // why the residual declares
+  auto detection = [&]() {
+    std::string s;
+    if (config.structure == BankStructure::kGeneralized) {
+      s = "every residual but " + EventChannel(event, monitor) + "'s detects";
+    } else {
+      s = "s~ = " + Num(event.statistic) + " > " + Num(event.threshold) + " (" +
+          DetectorTypeName(config.detector.type) + ")";
+    }
+    const auto& outputs = monitor.output_names();
+    if (config.structure == BankStructure::kGlobal && event.isolated_output >= 0 &&
+        static_cast<std::size_t>(event.isolated_output) < outputs.size())
+      s += "; largest normalized error: " + outputs[static_cast<std::size_t>(event.isolated_output)];
+    return s;
+  };
+  switch (event.kind) {
+    case MonitorEventKind::kAlarm:
+      return detection();
+    case MonitorEventKind::kWarning:
+      return detection() + "; outside the envelope: " + violated();
+    case MonitorEventKind::kConfirmation:
+      return detection() + "; back inside the envelope";
+    case MonitorEventKind::kClear:
+      return "at or below the threshold for " + Num(config.clear_s) + " s";
+    case MonitorEventKind::kWarningCleared:
+      return "detection ended outside the envelope";
+    case MonitorEventKind::kEnvelopeExit:
+      return violated();
+    case MonitorEventKind::kEnvelopeEntry:
+      return "back inside the identification envelope";
+  }
+  return "";
+}
+
 double DefaultWeight(const StateSpaceModel& model, int output) {
   const Eigen::Index q = model.output_scale.size();
   if (output < 0 || output >= q) throw ModelError("DefaultWeight: output index out of range");
@@ -288,13 +394,50 @@ struct FdiMonitor::Impl {
   std::vector<char> stepped, raw_detect;
   bool inside = true;
   long k = 0;
+  StepCounters counters;
+  // the event ring: capacity reserved at construction, events_[(head + i) % capacity] the i-th oldest
   std::vector<MonitorEvent> events;
+  std::size_t event_head = 0, event_count = 0;
 
   void Build(const Bank& bank);
-  void Event(const char* kind, const std::string& channel, const std::string& detail) {
-    events.push_back({k, static_cast<double>(k) * dt, kind, channel, detail});
+  // A new event at this sample (overwrites the oldest when the ring is full); the caller fills it.
+  MonitorEvent& Event(MonitorEventKind kind) {
+    if (event_count == events.size()) {
+      event_head = (event_head + 1) % events.size();
+      --event_count;
+      ++counters.events_dropped;
+    }
+    MonitorEvent& e = events[(event_head + event_count) % events.size()];
+    ++event_count;
+    e = MonitorEvent{};
+    e.sample = k;
+    e.t = static_cast<double>(k) * dt;
+    e.kind = kind;
+    return e;
   }
-  void Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const EnvelopeSample& env);
+  StepStatus Reject(StepStatus status, int index) {
+    switch (status) {
+      case StepStatus::kRejectedWrongSize:
+        ++counters.rejected_wrong_size;
+        break;
+      case StepStatus::kRejectedNonFiniteInput:
+        ++counters.rejected_non_finite_input;
+        break;
+      case StepStatus::kRejectedNonFiniteOutput:
+        ++counters.rejected_non_finite_output;
+        break;
+      case StepStatus::kRejectedNonFiniteEnvelope:
+        ++counters.rejected_non_finite_envelope;
+        break;
+      case StepStatus::kOk:
+        break;
+    }
+    counters.last_rejection = status;
+    counters.last_rejection_sample = k;
+    counters.last_rejection_index = index;
+    return status;
+  }
+  StepStatus Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const EnvelopeSample& env);
 };
 
 namespace {
@@ -315,6 +458,7 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
     throw MonitorConfigError("monitor: warmup_s must be >= 0");
   if (!(config.clear_s >= 0.0) || !std::isfinite(config.clear_s))
     throw MonitorConfigError("monitor: clear_s must be >= 0");
+  if (config.event_capacity < 1) throw MonitorConfigError("monitor: event_capacity must be >= 1");
   const EnvelopeLimits& el = config.envelope;
   if (!(el.max_horizontal_speed > 0.0) || !(el.max_vertical_speed > 0.0) || !(el.max_pitch > 0.0) ||
       !(el.max_roll > 0.0))
@@ -516,19 +660,31 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
   for (std::size_t i = 0; i < residuals.size(); ++i) isolated[i] = residuals[i].isolated;
   stepped.assign(observers.size(), 0);
   raw_detect.assign(residuals.size(), 0);
+  // one sample makes at most one event per residual and one envelope event
+  events.assign(std::max<std::size_t>(static_cast<std::size_t>(config.event_capacity), residuals.size() + 1),
+                MonitorEvent{});
 }
 
-void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const EnvelopeSample& env) {
+StepStatus FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const EnvelopeSample& env) {
+  // 0. the sample is checked whole before anything moves: a rejected one leaves no trace but its count
   if (u.size() != static_cast<Eigen::Index>(inputs.size()) || y.size() != static_cast<Eigen::Index>(outputs.size()))
-    throw InputError("monitor: sample " + std::to_string(k) + " has " + std::to_string(u.size()) + " inputs and " +
-                     std::to_string(y.size()) + " outputs, expected " + std::to_string(inputs.size()) + " and " +
-                     std::to_string(outputs.size()));
+    return Reject(StepStatus::kRejectedWrongSize, -1);
   for (Eigen::Index i = 0; i < u.size(); ++i)
-    if (!std::isfinite(u(i)))
-      throw InputError("monitor: input '" + inputs[i] + "' is not finite at sample " + std::to_string(k));
+    if (!std::isfinite(u(i))) return Reject(StepStatus::kRejectedNonFiniteInput, static_cast<int>(i));
   for (Eigen::Index i = 0; i < y.size(); ++i)
-    if (!std::isfinite(y(i)))
-      throw InputError("monitor: output '" + outputs[i] + "' is not finite at sample " + std::to_string(k));
+    if (!std::isfinite(y(i))) return Reject(StepStatus::kRejectedNonFiniteOutput, static_cast<int>(i));
+  const EnvelopeLimits& L = config.envelope;
+  const double env_vals[kNumEnvelopeLimits] = {env.horizontal_speed, std::abs(env.vertical_speed), std::abs(env.pitch),
+                                               std::abs(env.roll)};
+  const double env_lims[kNumEnvelopeLimits] = {L.max_horizontal_speed, L.max_vertical_speed, L.max_pitch, L.max_roll};
+  uint8_t violated = 0;  // bit i: EnvelopeLimit i exceeded
+  if (L.enabled) {
+    for (int i = 0; i < kNumEnvelopeLimits; ++i) {
+      if (!std::isfinite(env_vals[i])) return Reject(StepStatus::kRejectedNonFiniteEnvelope, i);
+      if (env_vals[i] > env_lims[i]) violated = static_cast<uint8_t>(violated | (1u << i));
+    }
+  }
+  ++counters.accepted;
 
   // 1. observers
   for (std::size_t o = 0; o < observers.size(); ++o) {
@@ -591,35 +747,20 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
     }
   }
 
-  // 4. envelope (the text of the violated limits is only built for the events that quote it)
-  bool now_inside = true;
-  const EnvelopeLimits& L = config.envelope;
-  const double env_vals[4] = {env.horizontal_speed, std::abs(env.vertical_speed), std::abs(env.pitch),
-                              std::abs(env.roll)};
-  const double env_lims[4] = {L.max_horizontal_speed, L.max_vertical_speed, L.max_pitch, L.max_roll};
-  static const char* const kEnvNames[4] = {"horizontal speed", "vertical speed", "pitch", "roll"};
-  if (L.enabled) {
-    for (int i = 0; i < 4; ++i) {
-      if (!std::isfinite(env_vals[i]))
-        throw InputError(std::string("monitor: envelope ") + kEnvNames[i] + " is not finite at sample " +
-                         std::to_string(k));
-      if (env_vals[i] > env_lims[i]) now_inside = false;
+  // 4. envelope
+  const bool now_inside = violated == 0;
+  auto quote_envelope = [&](MonitorEvent& e) {
+    e.envelope_violated = violated;
+    for (int i = 0; i < kNumEnvelopeLimits; ++i) {
+      e.envelope_value[i] = env_vals[i];
+      e.envelope_limit[i] = env_lims[i];
     }
-  }
-  auto violated = [&]() {
-    static const char* const kUnits[4] = {" m/s", " m/s", " rad", " rad"};
-    std::string v;
-    for (int i = 0; i < 4 && L.enabled; ++i)
-      if (env_vals[i] > env_lims[i])
-        v += (v.empty() ? "" : ", ") + std::string(kEnvNames[i]) + " " + Num(env_vals[i]) + kUnits[i] + " > " +
-             Num(env_lims[i]) + kUnits[i];
-    return v;
   };
   if (now_inside != inside) {
     if (now_inside)
-      Event("envelope_entry", "", "back inside the identification envelope");
+      Event(MonitorEventKind::kEnvelopeEntry);
     else
-      Event("envelope_exit", "", violated());
+      quote_envelope(Event(MonitorEventKind::kEnvelopeExit));
     inside = now_inside;
   }
 
@@ -637,16 +778,13 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
     // residual whose detector has not started, NaN, is not quiet)
     const bool d = generalized ? !raw_detect[i] && std::isfinite(persistent(i)) && nr > 1 && detecting == nr - 1
                                : raw_detect[i] != 0;
-    auto detail = [&]() {
-      std::string s;
-      if (generalized) {
-        s = "every residual but " + r.channel + "'s detects";
-      } else {
-        s = "s~ = " + Num(persistent(i)) + " > " + Num(r.threshold) + " (" + DetectorTypeName(config.detector.type) +
-            ")";
-      }
-      if (r.chi2 && isolated[i] >= 0) s += "; largest normalized error: " + outputs[isolated[i]];
-      return s;
+    auto residual_event = [&](MonitorEventKind kind) -> MonitorEvent& {
+      MonitorEvent& e = Event(kind);
+      e.residual = static_cast<int>(i);
+      e.statistic = persistent(static_cast<Eigen::Index>(i));
+      e.threshold = r.has_threshold ? r.threshold : kNaN;
+      e.isolated_output = isolated[i];
+      return e;
     };
     // 6. alarm logic
     switch (r.level) {
@@ -655,20 +793,20 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
           r.quiet = 0;
           if (inside) {
             r.level = AlarmLevel::kAlarm;
-            Event("fdi_alarm", r.channel, detail());
+            residual_event(MonitorEventKind::kAlarm);
           } else {
             r.level = AlarmLevel::kWarning;
-            Event("fdi_warning", r.channel, detail() + "; outside the envelope: " + violated());
+            quote_envelope(residual_event(MonitorEventKind::kWarning));
           }
         }
         break;
       case AlarmLevel::kWarning:
         if (!d) {
           r.level = AlarmLevel::kNone;
-          Event("fdi_warning_cleared", r.channel, "detection ended outside the envelope");
+          residual_event(MonitorEventKind::kWarningCleared);
         } else if (inside) {
           r.level = AlarmLevel::kAlarm;
-          Event("fdi_confirmation", r.channel, detail() + "; back inside the envelope");
+          residual_event(MonitorEventKind::kConfirmation);
         }
         break;
       case AlarmLevel::kAlarm:
@@ -679,7 +817,7 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
           if (static_cast<double>(r.quiet) * dt >= config.clear_s - 1e-9 * dt) {
             r.level = AlarmLevel::kNone;
             r.quiet = 0;
-            Event("fdi_clear", r.channel, "at or below the threshold for " + Num(config.clear_s) + " s");
+            residual_event(MonitorEventKind::kClear);
             if (generalized) {
               for (auto& other : residuals) other.det.Reset();
             } else {
@@ -692,6 +830,7 @@ void FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, 
     alarm[i] = r.level;
   }
   ++k;
+  return StepStatus::kOk;
 }
 
 FdiMonitor::FdiMonitor(const Bank& bank, const MonitorConfig& config, double sample_dt)
@@ -707,9 +846,12 @@ FdiMonitor& FdiMonitor::operator=(FdiMonitor&&) noexcept = default;
 const std::vector<std::string>& FdiMonitor::input_names() const { return impl_->inputs; }
 const std::vector<std::string>& FdiMonitor::output_names() const { return impl_->outputs; }
 const std::vector<std::string>& FdiMonitor::residual_channels() const { return impl_->channels; }
-void FdiMonitor::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const EnvelopeSample& envelope) {
-  impl_->Step(u, y, envelope);
+StepStatus FdiMonitor::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y,
+                            const EnvelopeSample& envelope) noexcept {
+  return impl_->Step(u, y, envelope);
 }
+const StepCounters& FdiMonitor::counters() const { return impl_->counters; }
+const MonitorConfig& FdiMonitor::config() const { return impl_->config; }
 const Eigen::VectorXd& FdiMonitor::residual() const { return impl_->residual; }
 const Eigen::VectorXd& FdiMonitor::statistic() const { return impl_->statistic; }
 const Eigen::VectorXd& FdiMonitor::persistent_statistic() const { return impl_->persistent; }
@@ -718,9 +860,20 @@ const std::vector<int>& FdiMonitor::isolated_output() const { return impl_->isol
 const Eigen::VectorXd& FdiMonitor::prediction() const { return impl_->prediction; }
 bool FdiMonitor::inside_envelope() const { return impl_->inside; }
 long FdiMonitor::samples() const { return impl_->k; }
+std::size_t FdiMonitor::event_count() const { return impl_->event_count; }
+const MonitorEvent& FdiMonitor::event(std::size_t i) const {
+  if (i >= impl_->event_count) throw std::out_of_range("FdiMonitor::event: index beyond event_count()");
+  return impl_->events[(impl_->event_head + i) % impl_->events.size()];
+}
+void FdiMonitor::ClearEvents() {
+  impl_->event_head = 0;
+  impl_->event_count = 0;
+}
 std::vector<MonitorEvent> FdiMonitor::TakeEvents() {
   std::vector<MonitorEvent> out;
-  out.swap(impl_->events);
+  out.reserve(impl_->event_count);
+  for (std::size_t i = 0; i < impl_->event_count; ++i) out.push_back(event(i));
+  ClearEvents();
   return out;
 }
 
@@ -797,12 +950,14 @@ GeneralizedObservers& GeneralizedObservers::operator=(GeneralizedObservers&&) no
 
 const StateSpaceModel& GeneralizedObservers::model() const { return impl_->model; }
 
-void GeneralizedObservers::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y) {
+StepStatus GeneralizedObservers::Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y) noexcept {
   const StateSpaceModel& m = impl_->model;
   if (u.size() != static_cast<Eigen::Index>(m.inputs.size()) || y.size() != static_cast<Eigen::Index>(m.outputs.size()))
-    throw InputError("generalized observers: wrong number of inputs or outputs");
-  if (!u.allFinite() || !y.allFinite()) throw InputError("generalized observers: non-finite input or output");
+    return StepStatus::kRejectedWrongSize;
+  if (!u.allFinite()) return StepStatus::kRejectedNonFiniteInput;
+  if (!y.allFinite()) return StepStatus::kRejectedNonFiniteOutput;
   for (auto& o : impl_->observers) o.Step(u, y);
+  return StepStatus::kOk;
 }
 
 const Eigen::VectorXd& GeneralizedObservers::Prediction(int j) const {

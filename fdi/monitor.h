@@ -20,6 +20,11 @@
 ///      below the threshold for clear_s seconds (then the detector restarts from zero).
 /// Nothing is declared before warmup_s (the observers start at x = 0).
 ///
+/// The flight-software face (PX4 EKF2's habit): Step() returns a StepStatus and counts it, never
+/// throws, allocates nothing and makes no text; events are numbers (MonitorEvent) kept in a ring
+/// reserved at construction, turned into text (EventKindName, EventChannel, EventDetail) only where
+/// they are written. Only the constructor throws (a configuration is an input).
+///
 /// Details the steps above leave open (decided here):
 /// - A residual (its smoothing, detector and persistence) advances only at the samples where one of
 ///   the observers it uses stepped, and holds its values in between; `smoothing` and P count residual
@@ -33,7 +38,8 @@
 ///   over fewer samples is not the statistic its threshold holds for.
 /// - Envelope: a limit is violated when the value exceeds it (value == limit is inside); the vehicle
 ///   is taken to be inside before the first sample (so an outside first sample gives envelope_exit at
-///   sample 0); with the envelope enabled a non-finite EnvelopeSample field throws InputError.
+///   sample 0); with the envelope enabled a non-finite EnvelopeSample field rejects the sample
+///   (StepStatus::kRejectedNonFiniteEnvelope), as a non-finite u or y does.
 /// - Clearing: the alarm clears at the sample where s~ has been at or below the threshold for
 ///   ceil(clear_s / sample_dt) consecutive samples (clear_s = 0: at the first such sample).
 /// - A threshold of +inf is accepted (never declares): the second pass of a CUSUM/GLR calibration,
@@ -62,6 +68,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -174,19 +181,97 @@ struct MonitorConfig {
   EnvelopeLimits envelope;
   double warmup_s = 1.0;  ///< s from the first sample during which nothing is declared
   double clear_s = 1.0;   ///< s the statistic must stay at or below the threshold to clear an alarm
+  /// Events the monitor keeps between TakeEvents() / ClearEvents() calls (>= 1; raised to one more
+  /// than the number of residuals, the most one sample can make). When the ring is full the oldest
+  /// is overwritten and counted in StepCounters::events_dropped. Reserved at construction.
+  int event_capacity = 256;
 };
 
 enum class AlarmLevel : uint8_t { kNone = 0, kWarning = 1, kAlarm = 2 };
 
-/// A warning, alarm, confirmation or clearing, or an envelope exit or entry.
+/// What Step() did with a sample. A rejected sample changes nothing in the monitor (no observer,
+/// residual, detector, alarm or envelope state moves, samples() does not advance); it is counted in
+/// StepCounters. The checks run in this order and the first that fails names the status.
+enum class StepStatus : uint8_t {
+  kOk = 0,                     ///< the sample was taken
+  kRejectedWrongSize,          ///< u or y has not input_names().size() / output_names().size() entries
+  kRejectedNonFiniteInput,     ///< some u(i) is NaN or Inf
+  kRejectedNonFiniteOutput,    ///< some y(j) is NaN or Inf
+  kRejectedNonFiniteEnvelope,  ///< the envelope is enabled and an EnvelopeSample field is NaN or Inf
+};
+/// "ok", "rejected_wrong_size", "rejected_non_finite_input", "rejected_non_finite_output",
+/// "rejected_non_finite_envelope".
+const char* StepStatusName(StepStatus s);
+
+/// The envelope limits, in the order of EnvelopeLimits' fields (and the bits of
+/// MonitorEvent::envelope_violated).
+enum class EnvelopeLimit : uint8_t { kHorizontalSpeed = 0, kVerticalSpeed = 1, kPitch = 2, kRoll = 3 };
+inline constexpr int kNumEnvelopeLimits = 4;
+/// "horizontal speed", "vertical speed", "pitch", "roll"; and their units " m/s", " m/s", " rad", " rad".
+const char* EnvelopeLimitName(EnvelopeLimit l);
+const char* EnvelopeLimitUnit(EnvelopeLimit l);
+
+/// Counters of Step() since construction, for flight code to test (no exception, no message).
+struct StepCounters {
+  long accepted = 0;             ///< samples taken (== FdiMonitor::samples())
+  long rejected_wrong_size = 0;  ///< per StepStatus
+  long rejected_non_finite_input = 0;
+  long rejected_non_finite_output = 0;
+  long rejected_non_finite_envelope = 0;
+  long events_dropped = 0;  ///< events overwritten in the full event ring before they were taken
+  /// The last rejection: its status (kOk if none yet), the samples() count when it came, and the
+  /// index of the first offending entry: into input_names() (input), output_names() (output), an
+  /// EnvelopeLimit (envelope); -1 for a wrong size.
+  StepStatus last_rejection = StepStatus::kOk;
+  long last_rejection_sample = -1;
+  int last_rejection_index = -1;
+
+  long rejected() const {
+    return rejected_wrong_size + rejected_non_finite_input + rejected_non_finite_output + rejected_non_finite_envelope;
+  }
+};
+
+enum class MonitorEventKind : uint8_t {
+  kWarning,         ///< fdi_warning: a detection outside the envelope (level 1)
+  kAlarm,           ///< fdi_alarm: a detection inside the envelope (level 2)
+  kConfirmation,    ///< fdi_confirmation: a warning still detecting at re-entry becomes an alarm
+  kClear,           ///< fdi_clear: an alarm's statistic stayed at or below the threshold for clear_s
+  kWarningCleared,  ///< fdi_warning_cleared: a warning's detection ended outside the envelope
+  kEnvelopeExit,    ///< envelope_exit
+  kEnvelopeEntry,   ///< envelope_entry
+};
+/// The kind as written in events.csv: "fdi_warning", "fdi_alarm", "fdi_confirmation", "fdi_clear",
+/// "fdi_warning_cleared", "envelope_exit", "envelope_entry".
+const char* EventKindName(MonitorEventKind kind);
+
+/// A warning, alarm, confirmation or clearing, or an envelope exit or entry: numbers only (no text is
+/// made in Step(); EventChannel() and EventDetail() make it when it is written).
 struct MonitorEvent {
   long sample = 0;
-  double t = 0.0;       ///< s, sample * sample_dt
-  std::string kind;     ///< fdi_warning, fdi_alarm, fdi_confirmation, fdi_clear, fdi_warning_cleared,
-                        ///< envelope_exit, envelope_entry
-  std::string channel;  ///< residual channel ("" for envelope events)
-  std::string detail;   ///< e.g. "R = 41.2 > 25 (threshold)" or the violated envelope limit
+  double t = 0.0;  ///< s, sample * sample_dt
+  MonitorEventKind kind = MonitorEventKind::kAlarm;
+  int residual = -1;  ///< index into residual_channels(); -1 for envelope events
+  /// Residual events: s~ at the event, and the residual's threshold (NaN without thresholds).
+  double statistic = std::numeric_limits<double>::quiet_NaN();
+  double threshold = std::numeric_limits<double>::quiet_NaN();
+  int isolated_output = -1;  ///< residual events: isolated_output() of the residual at the event
+  /// Exit and warning events: bit i set where EnvelopeLimit i is exceeded; the sample's values
+  /// (|.|, m/s and rad) and the limits, indexed by EnvelopeLimit.
+  uint8_t envelope_violated = 0;
+  double envelope_value[kNumEnvelopeLimits] = {0.0, 0.0, 0.0, 0.0};
+  double envelope_limit[kNumEnvelopeLimits] = {0.0, 0.0, 0.0, 0.0};
+
+  bool violates(EnvelopeLimit l) const { return (envelope_violated >> static_cast<int>(l)) & 1u; }
 };
+
+/// The text of an event as events.csv writes it (not for the flight path: these allocate).
+/// EventChannel: the residual channel ("" for envelope events). EventDetail: e.g.
+/// "s~ = 41.2 > 25 (threshold)", "every residual but gyro_x's detects", "; largest normalized error: c"
+/// (global), "; outside the envelope: roll 0.2 rad > 0.1745 rad", "back inside the identification
+/// envelope", "at or below the threshold for 1 s"; numbers with 4 significant digits ("%.4g").
+class FdiMonitor;
+std::string EventChannel(const MonitorEvent& event, const FdiMonitor& monitor);
+std::string EventDetail(const MonitorEvent& event, const FdiMonitor& monitor);
 
 /// Name suffix of a collapse residual ("gyro_x.flat"), and whether a residual channel has it.
 inline constexpr const char* kCollapseSuffix = ".flat";
@@ -221,8 +306,14 @@ class FdiMonitor {
   const std::vector<std::string>& residual_channels() const;
 
   /// One sample: u (raw, input_names order), y (raw, output_names order), where the vehicle is.
-  /// Non-finite u or y throws InputError naming the channel and sample.
-  void Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const EnvelopeSample& envelope);
+  /// Returns kOk, or why the sample was rejected (the monitor is then as if it never came; see
+  /// StepStatus and counters()). Never throws, never allocates, makes no text, on any path.
+  [[nodiscard]] StepStatus Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y,
+                                const EnvelopeSample& envelope) noexcept;
+  /// Accepted and rejected samples and dropped events since construction.
+  const StepCounters& counters() const;
+  /// The configuration the monitor runs (as given to the constructor).
+  const MonitorConfig& config() const;
 
   /// After Step(): per residual channel.
   const Eigen::VectorXd& residual() const;              ///< R_k (after smoothing)
@@ -239,7 +330,12 @@ class FdiMonitor {
   const Eigen::VectorXd& prediction() const;
   bool inside_envelope() const;
   long samples() const;
-  /// Events since the last call, in time order.
+  /// The events since the last TakeEvents() / ClearEvents(), oldest first: event(0) ..
+  /// event(event_count() - 1) (no allocation: for flight code), then ClearEvents().
+  std::size_t event_count() const;
+  const MonitorEvent& event(std::size_t i) const;
+  void ClearEvents();
+  /// The same events moved into a vector (allocates: for tools and tests).
   std::vector<MonitorEvent> TakeEvents();
 
  private:
@@ -261,7 +357,9 @@ class GeneralizedObservers {
 
   const StateSpaceModel& model() const;
   /// One sample of the model's period: u raw (model.inputs order), y raw (model.outputs order).
-  void Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y);
+  /// kRejectedWrongSize / kRejectedNonFiniteInput / kRejectedNonFiniteOutput leave the observers
+  /// as they were (and Prediction() as the last accepted sample made it). Never throws.
+  [[nodiscard]] StepStatus Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y) noexcept;
   /// Prediction y^[k | k-1] of every output by observer j (raw units), formed by the last Step().
   const Eigen::VectorXd& Prediction(int j) const;
 

@@ -124,6 +124,14 @@ void FdiTrace::Outcomes(const std::vector<sensors::FaultSpec>& faults, double t0
   }
 }
 
+void TakeMonitorEvents(fdi::FdiMonitor* monitor, double t, std::vector<RunEvent>* events) {
+  for (std::size_t i = 0; i < monitor->event_count(); ++i) {
+    const fdi::MonitorEvent& e = monitor->event(i);
+    events->push_back({t, fdi::EventKindName(e.kind), fdi::EventChannel(e, *monitor), fdi::EventDetail(e, *monitor)});
+  }
+  monitor->ClearEvents();
+}
+
 void AppendFdiLogColumns(const std::vector<std::string>& residual_channels, bool with_statistic,
                          std::vector<LogColumn>* columns) {
   for (const auto& ch : residual_channels) {

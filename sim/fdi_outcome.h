@@ -55,6 +55,10 @@ class FdiTrace {
   long samples_ = 0;
 };
 
+/// The monitor's events since the last call, as lines of events.csv at time t (s): the text is made
+/// here (fdi::EventKindName, EventChannel, EventDetail), not in the monitor's Step.
+void TakeMonitorEvents(fdi::FdiMonitor* monitor, double t, std::vector<RunEvent>* events);
+
 /// The FDI columns of a log, shared by the loop and `helisim fdi`: per residual channel res_<ch>,
 /// stat_<ch> (with `with_statistic`, i.e. CUSUM or GLR) and alarm_<ch>; then fdi_envelope.
 void AppendFdiLogColumns(const std::vector<std::string>& residual_channels, bool with_statistic,

@@ -372,8 +372,7 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
       for (size_t i = 0; i < stand_in_in.size(); ++i)
         su[static_cast<Eigen::Index>(i)] = control_value(u_prev, stand_in_in[i]);
       for (size_t j = 0; j < stand_in_out.size(); ++j) sy[static_cast<Eigen::Index>(j)] = rd.value[stand_in_out[j]];
-      if (su.allFinite() && sy.allFinite()) {
-        stand_in->Step(su, sy);
+      if (stand_in->Step(su, sy) == fdi::StepStatus::kOk) {  // a non-finite sample is skipped
         for (size_t j = 0; j < stand_in_out.size(); ++j) {
           const int c = stand_in_out[j];
           if (!declared[c]) continue;
@@ -438,10 +437,9 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
       const Eigen::Vector3d v_env = s.fdi.envelope_from_truth || !nav_ok ? v_W : nav.v_W;
       const Euler e_env = s.fdi.envelope_from_truth || !nav_ok ? euler : EulerOf(nav.q_WB.normalized());
       const fdi::EnvelopeSample env = fdi::MakeEnvelopeSample(v_env.x(), v_env.y(), v_env.z(), e_env.pitch, e_env.roll);
-      if (mu.allFinite() && my.allFinite()) {
-        monitor->Step(mu, my, env);
+      if (monitor->Step(mu, my, env) == fdi::StepStatus::kOk) {  // a non-finite sample is skipped
         if (options.calibrator) options.calibrator->Add(monitor->persistent_statistic(), monitor->residual());
-        for (auto& ev : monitor->TakeEvents()) result.events.push_back({t, ev.kind, ev.channel, ev.detail});
+        TakeMonitorEvents(monitor.get(), t, &result.events);
         for (size_t r = 0; r < monitor->residual_channels().size(); ++r) {
           const int o = monitor->isolated_output()[r];
           if (monitor->alarm()[r] == fdi::AlarmLevel::kAlarm && o >= 0) declared[fdi_out[static_cast<size_t>(o)]] = 1;

@@ -22,6 +22,11 @@ helisim_test_dir(sim helisim_sim)
 helisim_test_dir(campaign helisim_campaign)
 helisim_test_dir(tools helisim_cli helisim_opencv)
 add_dependencies(tools_tests helisim)  # the CLI tests run the built binary
+# FdiMonitor::Step allocates nothing: an executable of its own, since it replaces malloc to count
+add_executable(fdi_no_alloc_tests fdi/no_alloc/monitor_no_alloc_test.cpp)
+target_link_libraries(fdi_no_alloc_tests PRIVATE helisim_fdi GTest::gtest GTest::gtest_main)
+target_include_directories(fdi_no_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(fdi_no_alloc_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 # The installed fdi package links into a project of its own (README "Using fdi/ in flight software").
 add_test(NAME fdi_package_find_package

@@ -71,9 +71,16 @@ std::vector<ChannelThreshold> Thresholds(const std::vector<std::string>& channel
   return t;
 }
 
+// An event as events.csv writes it.
+struct TextEvent {
+  long sample = 0;
+  double t = 0.0;
+  std::string kind, channel, detail;
+};
+
 struct Trace {
   std::vector<std::vector<AlarmLevel>> alarm;
-  std::vector<MonitorEvent> events;
+  std::vector<TextEvent> events;
   Eigen::MatrixXd persistent, residual;
 };
 
@@ -84,17 +91,19 @@ Trace RunMonitor(FdiMonitor& mon, const Eigen::MatrixXd& u, const Eigen::MatrixX
   t.persistent.resize(static_cast<Eigen::Index>(mon.residual_channels().size()), N);
   t.residual = t.persistent;
   for (Eigen::Index k = 0; k < N; ++k) {
-    mon.Step(u.col(k), y.col(k), env.empty() ? EnvelopeSample{} : env[static_cast<std::size_t>(k)]);
+    EXPECT_EQ(mon.Step(u.col(k), y.col(k), env.empty() ? EnvelopeSample{} : env[static_cast<std::size_t>(k)]),
+              StepStatus::kOk);
     t.alarm.push_back(mon.alarm());
     t.persistent.col(k) = mon.persistent_statistic();
     t.residual.col(k) = mon.residual();
-    for (auto& e : mon.TakeEvents()) t.events.push_back(e);
+    for (const auto& e : mon.TakeEvents())
+      t.events.push_back({e.sample, e.t, EventKindName(e.kind), EventChannel(e, mon), EventDetail(e, mon)});
   }
   return t;
 }
 
-std::vector<MonitorEvent> OfKind(const std::vector<MonitorEvent>& ev, const std::string& kind) {
-  std::vector<MonitorEvent> out;
+std::vector<TextEvent> OfKind(const std::vector<TextEvent>& ev, const std::string& kind) {
+  std::vector<TextEvent> out;
   for (const auto& e : ev)
     if (e.kind == kind) out.push_back(e);
   return out;
@@ -139,7 +148,7 @@ TEST(FdiMonitor, ResidualIsWeightedSquaredErrorWithDefaultWeights) {
   double x[2] = {0.0, 0.0};
   std::vector<double> r2;
   for (Eigen::Index k = 0; k < u.cols(); ++k) {
-    mon.Step(u.col(k), y.col(k), {});
+    EXPECT_EQ(mon.Step(u.col(k), y.col(k), {}), StepStatus::kOk);
     const double e0 = y(0, k) - x[0], e1 = y(1, k) - x[1];
     EXPECT_NEAR(mon.prediction()(0), x[0], 1e-12);
     EXPECT_NEAR(mon.residual()(0), e0 * e0 / (sys.sv * sys.sv), 1e-9);  // DefaultWeight = 1 / S_jj
@@ -291,7 +300,7 @@ TEST(FdiMonitor, SlowModelStepsEveryNthSampleAndHoldsItsPrediction) {
   const Eigen::MatrixXd pd = PredictOneStep(bank.models[1], ud, yd);
   double held_residual = 0.0;
   for (int k = 0; k < 200; ++k) {
-    mon.Step(u.col(k), y.col(k), {});
+    EXPECT_EQ(mon.Step(u.col(k), y.col(k), {}), StepStatus::kOk);
     EXPECT_NEAR(mon.prediction()(1), pd(0, k / 2), 1e-12) << k;
     if (k % 2 == 0) {
       const double e = yd(0, k / 2) - pd(0, k / 2);
@@ -363,7 +372,7 @@ TEST(FdiMonitor, GlobalChiSquareHasMeanQOnFaultFreeDataAndNamesTheFaultyOutput) 
   ASSERT_EQ(mon.residual_channels(), std::vector<std::string>{"global"});
   double sum = 0.0, sum2 = 0.0;
   for (Eigen::Index k = 0; k < u.cols(); ++k) {
-    mon.Step(u.col(k), y.col(k), {});
+    EXPECT_EQ(mon.Step(u.col(k), y.col(k), {}), StepStatus::kOk);
     sum += mon.residual()(0);
     sum2 += mon.residual()(0) * mon.residual()(0);
   }
@@ -447,8 +456,8 @@ TEST(GeneralizedObservers, VirtualSensorNeverSeesItsOwnOutput) {
   for (Eigen::Index k = 0; k < u.cols(); ++k) {
     Eigen::VectorXd yf = y.col(k);
     if (k >= 200) yf(1) = 0.0;  // stuck at zero
-    clean.Step(u.col(k), y.col(k));
-    faulty.Step(u.col(k), yf);
+    ASSERT_EQ(clean.Step(u.col(k), y.col(k)), StepStatus::kOk);
+    ASSERT_EQ(faulty.Step(u.col(k), yf), StepStatus::kOk);
     EXPECT_NEAR(faulty.Prediction(1)(1), clean.Prediction(1)(1), 1e-12);
     if (k >= 200) {
       moved = std::max(moved, std::abs(faulty.Prediction(0)(1) - clean.Prediction(0)(1)));
@@ -477,7 +486,7 @@ TEST(FdiMonitor, CusumRunsOnTheStandardizedResidual) {
   FdiMonitor mon(sys.bank(), cfg, kDt);
   ResidualDetector ref(cfg.detector, 1.0, std::sqrt(2.0));
   for (Eigen::Index k = 0; k < u.cols(); ++k) {
-    mon.Step(u.col(k), y.col(k), {});
+    EXPECT_EQ(mon.Step(u.col(k), y.col(k), {}), StepStatus::kOk);
     if (k < 50) continue;
     double s = 0.0;
     const double p = ref.Update(mon.residual()(0), &s);
@@ -502,7 +511,7 @@ TEST(FdiMonitor, CalibratedThresholdsHoldTheirFalseAlarmRateOnOtherSeeds) {
     FdiMonitor mon(sys.bank(), cfg, kDt);
     cal.BeginRun();
     for (Eigen::Index k = 0; k < N; ++k) {
-      mon.Step(u.col(k), y.col(k), {});
+      EXPECT_EQ(mon.Step(u.col(k), y.col(k), {}), StepStatus::kOk);
       cal.Add(mon.persistent_statistic(), mon.residual());
     }
     cal.EndRun();
@@ -652,15 +661,10 @@ TEST(FdiMonitor, ConfigurationErrors) {
   EXPECT_THROW(ParseBankStructure("tree"), MonitorConfigError);
   EXPECT_THROW(ParseDetectorType("magic"), MonitorConfigError);
   EXPECT_EQ(ParseDetectorType(DetectorTypeName(DetectorType::kGlr)), DetectorType::kGlr);
-  FdiMonitor mon(bank, {}, kDt);
-  EXPECT_THROW(mon.Step(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(2, NAN), {}), InputError);
-  EXPECT_THROW(mon.Step(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2), {}), InputError);
-  try {
-    mon.Step(Eigen::VectorXd::Zero(1), (Eigen::VectorXd(2) << 0.0, INFINITY).finished(), {});
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("'y1'"), std::string::npos);
-  }
+  c = {};
+  c.event_capacity = 0;
+  EXPECT_THROW(build(c), MonitorConfigError);
+  // a bad sample is not a configuration error: Step rejects it (tests/fdi/monitor_step_test.cpp)
 }
 
 TEST(DefaultWeight, FromCovarianceThenFitThenScale) {

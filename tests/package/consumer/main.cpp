@@ -1,7 +1,10 @@
 // Runs a one-output dedicated bank on a synthetic stream with a stuck sensor and checks that the
-// alarm comes on the faulty sample: the installed helisim::fdi is complete and usable on its own.
+// alarm comes on the faulty sample, that a non-finite sample is rejected with a status (and
+// counted), and that the alarm event reads as events.csv writes it: the installed helisim::fdi is
+// complete and usable on its own.
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "fdi/monitor.h"
 
@@ -33,15 +36,28 @@ int main() {
   FdiMonitor mon(bank, cfg, m.dt);
   double x = 0.0, stuck = 0.0;
   long alarm_at = -1;
+  std::string alarm_text;
   for (long k = 0; k < 200; ++k) {
     const double u = std::sin(0.1 * static_cast<double>(k));
     double y = x;
     if (k == 100) stuck = y;
     if (k >= 100) y = stuck;  // sensor stuck at its last value from sample 100
-    mon.Step(Eigen::VectorXd::Constant(1, u), Eigen::VectorXd::Constant(1, y), EnvelopeSample{});
+    if (k == 50 && mon.Step(Eigen::VectorXd::Constant(1, u), Eigen::VectorXd::Constant(1, NAN), EnvelopeSample{}) !=
+                       StepStatus::kRejectedNonFiniteOutput)
+      return 2;
+    if (mon.Step(Eigen::VectorXd::Constant(1, u), Eigen::VectorXd::Constant(1, y), EnvelopeSample{}) != StepStatus::kOk)
+      return 3;
     if (alarm_at < 0 && mon.alarm()[0] == AlarmLevel::kAlarm) alarm_at = k;
+    for (std::size_t i = 0; i < mon.event_count(); ++i)
+      if (mon.event(i).kind == MonitorEventKind::kAlarm && alarm_text.empty())
+        alarm_text = std::string(EventKindName(mon.event(i).kind)) + " " + EventChannel(mon.event(i), mon) + ": " +
+                     EventDetail(mon.event(i), mon);
+    mon.ClearEvents();
     x = 0.9 * x + u;
   }
-  std::printf("alarm at sample %ld\n", alarm_at);
+  std::printf("alarm at sample %ld (%s); %ld sample(s) rejected\n", alarm_at, alarm_text.c_str(),
+              mon.counters().rejected());
+  if (mon.counters().rejected_non_finite_output != 1 || mon.samples() != 200) return 4;
+  if (alarm_text.rfind("fdi_alarm y: s~ = ", 0) != 0) return 5;
   return alarm_at >= 100 && alarm_at <= 102 ? 0 : 1;
 }
