@@ -1,18 +1,9 @@
 #pragma once
 /// \file
-/// What the FDI monitor made of a run or a log: per injected fault detected or not, by which
-/// channel, how fast; per residual channel the false alarms. Shared by the loop (sim/run.cpp) and
-/// `helisim fdi` on recorded logs, so both judge detections the same way.
-///
-/// A fault is active at the samples with t >= start and t < start + duration (sensors/faults.h).
-/// detected: an alarm (level 2) on the fault's own channel at an active sample; detected_by: the
-/// channel the first alarm at an active sample isolates (any channel, so a wrong isolation shows);
-/// detection_time_s: from the onset to that first alarm on the own channel. A residual isolates the
-/// monitor output FdiMonitor::isolated_output() names (its own name otherwise), so a channel's jump
-/// residual (gyro_x) and its collapse residual (gyro_x.flat) both speak for gyro_x. A false alarm is
-/// a rise to level 2 at a sample where the isolated channel had no active fault and none had ended
-/// within kFaultEndGrace before (the observer's transient when a fault ends is the fault's doing);
-/// false alarms are counted per isolated channel.
+/// The FDI's outcome in the simulator's terms: the scoring itself is fdi::DetectionTrace
+/// (fdi/outcome.h); here the loop's and `helisim fdi`'s faults (sensors::FaultSpec) become its
+/// windows and their labels per sensor channel its labels. Also the FDI log columns and the
+/// summary.json members of the outcome.
 
 #include <array>
 #include <cstdint>
@@ -20,6 +11,7 @@
 #include <vector>
 
 #include "fdi/monitor.h"
+#include "fdi/outcome.h"
 #include "sensors/faults.h"
 #include "sensors/measurement.h"
 #include "sim/log.h"
@@ -27,32 +19,28 @@
 
 namespace helisim::sim {
 
-/// s after the end of a fault on a channel during which an alarm on it is not a false alarm.
-constexpr double kFaultEndGrace = 2.0;
+/// One window per fault and channel it targets (ResolveTarget order): {channel, FaultTypeName,
+/// start, start + duration}.
+std::vector<fdi::FaultWindow> FaultWindows(const std::vector<sensors::FaultSpec>& faults);
 
+/// fdi::DetectionTrace with labels per sensor channel (every channel, sensors::Channel order).
 class FdiTrace {
  public:
-  /// One sample, after monitor.Step(); labels[c] = 1 where a fault is active on channel c.
-  void Record(const fdi::FdiMonitor& monitor, const std::array<uint8_t, sensors::kNumChannels>& labels);
+  FdiTrace();
+  /// One sample, after an accepted monitor.Step(); labels[c] = 1 where a fault is active on channel c.
+  void Record(const fdi::FdiMonitor& monitor, const std::array<uint8_t, sensors::kNumChannels>& labels) {
+    trace_.Record(monitor, labels.data());
+  }
   /// The outcomes of `faults` (sample k at t0 + k dt, s; `flown`: the time of the end of the data,
   /// the end of a lasting fault).
   void Outcomes(const std::vector<sensors::FaultSpec>& faults, double t0, double dt, double flown,
-                std::vector<FaultOutcome>* outcomes, std::vector<ChannelFalseAlarms>* false_alarms) const;
-  long samples() const { return samples_; }
+                std::vector<FaultOutcome>* outcomes, std::vector<ChannelFalseAlarms>* false_alarms) const {
+    trace_.Outcomes(FaultWindows(faults), t0, dt, flown, outcomes, false_alarms);
+  }
+  long samples() const { return trace_.samples(); }
 
  private:
-  int NameIndex(const std::string& name);
-  std::vector<std::string> names_;         // isolated channel names, in first-seen order
-  std::vector<std::vector<int16_t>> iso_;  // [residual][sample]: index into names_ (global: varies)
-  std::vector<int16_t> output_name_;       // monitor output -> index into names_
-  std::vector<int16_t> residual_name_;     // residual -> index into names_ of its own name
-  std::vector<char> used_;                 // per name: isolated by some residual at some sample
-  std::vector<int16_t> use_order_;         // names in the order they were first isolated
-  std::vector<std::string> residuals_;
-  std::vector<std::vector<uint8_t>> alarm_;  // [residual][sample]
-  std::vector<std::vector<float>> stat_;     // [residual][sample], persistent statistic
-  std::vector<std::vector<uint8_t>> label_;  // [channel][sample]
-  long samples_ = 0;
+  fdi::DetectionTrace trace_;
 };
 
 /// The monitor's events since the last call, as lines of events.csv at time t (s): the text is made

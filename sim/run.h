@@ -18,6 +18,7 @@
 
 #include "dynamics/trim.h"
 #include "fdi/calibrate.h"
+#include "fdi/outcome.h"
 #include "sim/integrator.h"
 #include "sim/log.h"
 #include "sim/scenario.h"
@@ -47,25 +48,10 @@ struct RunEvent {
   std::string detail;
 };
 
-/// What the FDI monitor made of one injected fault (summary.json `faults`).
-struct FaultOutcome {
-  std::string channel;             ///< the faulty channel
-  std::string type;                ///< stuck, drift, multiplicative, ...
-  double onset_s = 0.0;            ///< s
-  double end_s = 0.0;              ///< s (the run's end when the fault lasts)
-  bool detected = false;           ///< an alarm (level 2) on `channel` raised in [onset, end]
-  std::string detected_by;         ///< channel isolated by the first alarm raised in [onset, end] ("" if
-                                   ///< none); an alarm standing since before the onset does not count
-  double detection_time_s = -1.0;  ///< s from onset to the first alarm on `channel` (-1 if none)
-  double peak_statistic = 0.0;     ///< max persistent statistic of `channel` in [onset, end] (ROC)
-};
-
-/// Alarms on a residual channel while that channel had no active fault (summary.json `false_alarms`).
-struct ChannelFalseAlarms {
-  std::string channel;
-  int count = 0;
-  double peak_statistic = 0.0;  ///< max persistent statistic while the channel had no active fault
-};
+/// What the FDI monitor made of one injected fault and of each channel's false alarms
+/// (summary.json `faults`, `false_alarms`): fdi/outcome.h.
+using FaultOutcome = fdi::FaultOutcome;
+using ChannelFalseAlarms = fdi::ChannelFalseAlarms;
 
 struct RunResult {
   RunStatus status = RunStatus::kCompleted;
