@@ -83,8 +83,8 @@ TEST(DetectionTrace, ScoresDetectionIsolationStandingAlarmsGraceAndFalseAlarms) 
   s.Set(0, 15, 15, 1.5);
   // after A ends (2 s): alarms within the 2 s grace (samples 20-39) are A's doing, later ones false
   s.Set(0, 25, 25, 3.0);
-  s.Set(0, 39, 39, 3.0);
-  s.Set(0, 41, 41, 3.0);  // 2.1 s after the end: false
+  s.Set(0, 38, 38, 3.0);  // 1.8 s after the end: excused
+  s.Set(0, 40, 40, 3.0);  // 2.0 s after the end: false
   s.Set(0, 45, 46, 5.0);  // false, statistic 25
   // B: y1 drift in [6, 7) s (samples 60-69): y1 stays below its threshold, y2 raises an alarm at 63:
   // isolated to another channel (and a false alarm of y2)
@@ -143,7 +143,7 @@ TEST(DetectionTrace, ScoresDetectionIsolationStandingAlarmsGraceAndFalseAlarms) 
   // per isolated channel, in the order first isolated (the residual order at the first sample)
   ASSERT_EQ(fa.size(), 3u);
   EXPECT_EQ(fa[0].channel, "y0");
-  EXPECT_EQ(fa[0].count, 2) << "41 and 45; 25 and 39 are in A's grace";
+  EXPECT_EQ(fa[0].count, 2) << "40 and 45; 25 and 38 are in A's grace";
   EXPECT_EQ(fa[0].peak_statistic, 25.0);
   EXPECT_EQ(fa[1].channel, "y1");
   EXPECT_EQ(fa[1].count, 0) << "75 is in B's grace";
