@@ -307,7 +307,8 @@ class FdiMonitor {
 
   /// One sample: u (raw, input_names order), y (raw, output_names order), where the vehicle is.
   /// Returns kOk, or why the sample was rejected (the monitor is then as if it never came; see
-  /// StepStatus and counters()). Never throws, never allocates, makes no text, on any path.
+  /// StepStatus and counters()). Never throws, never allocates, makes no text, on any path (pass
+  /// VectorXd: an Eigen expression, e.g. a matrix column, becomes a temporary in the caller).
   [[nodiscard]] StepStatus Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y,
                                 const EnvelopeSample& envelope) noexcept;
   /// Accepted and rejected samples and dropped events since construction.
