@@ -9,6 +9,7 @@
 
 #include "dynamics/trim.h"
 #include "fdi/calibrate.h"
+#include "fdi/outcome.h"
 #include "sim/integrator.h"
 #include "sim/log.h"
 #include "sim/loop.h"

@@ -47,10 +47,9 @@ void FdiStage::Run(TickSignals& s, RunRecorder& rec) {
   const Eigen::Vector3d& v = truth ? s.v_W : s.nav.v_W;
   const Eigen::Vector3d& e = truth ? s.euler : s.nav_euler;
   const fdi::EnvelopeSample env = fdi::MakeEnvelopeSample(v.x(), v.y(), v.z(), e[1], e[0]);
-  if (!u_.allFinite() || !y_.allFinite()) return;
-  monitor_.Step(u_, y_, env);
+  if (monitor_.Step(u_, y_, env) != fdi::StepStatus::kOk) return;  // a non-finite sample is skipped
   if (calibrator_) calibrator_->Add(monitor_.persistent_statistic(), monitor_.residual());
-  for (auto& ev : monitor_.TakeEvents()) rec.Event(s.t, ev.kind, ev.channel, ev.detail);
+  TakeMonitorEvents(&monitor_, s.t, &rec.events());
   for (size_t r = 0; r < monitor_.residual_channels().size(); ++r) {
     const int o = monitor_.isolated_output()[r];
     if (monitor_.alarm()[r] == fdi::AlarmLevel::kAlarm && o >= 0)

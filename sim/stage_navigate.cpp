@@ -50,8 +50,7 @@ void NavigateStage::Run(TickSignals& s, RunRecorder& rec) {
       su_[static_cast<Eigen::Index>(i)] = ControlValue(s.u_prev, stand_in_in_[i]);
     for (size_t j = 0; j < stand_in_out_.size(); ++j)
       sy_[static_cast<Eigen::Index>(j)] = s.readings.value[static_cast<size_t>(stand_in_out_[j])];
-    if (su_.allFinite() && sy_.allFinite()) {
-      stand_in_->Step(su_, sy_);
+    if (stand_in_->Step(su_, sy_) == fdi::StepStatus::kOk) {  // a non-finite sample is skipped
       for (size_t j = 0; j < stand_in_out_.size(); ++j) {
         const auto c = static_cast<size_t>(stand_in_out_[j]);
         if (!s.declared[c]) continue;
