@@ -159,4 +159,25 @@ TrimResult Trim(const TrimRequest& req, const VehicleParams& p, const Environmen
   return out;
 }
 
+HoverPoint HoverOperatingPoint(const HoverStart& start, const VehicleParams& p, const Environment& env) {
+  TrimRequest req;
+  req.heading = start.heading;
+  req.altitude = start.altitude - start.z_ground_W;
+  req.wind_W = start.wind_W;
+  HoverPoint hp;
+  hp.trim = Trim(req, p, env);
+  State& x = hp.x0;
+  x = hp.trim.x;
+  x[kPosN] = start.north;
+  x[kPosE] = start.east;
+  x[kPosD] = start.z_ground_W - start.altitude;
+  hp.on_ground = start.altitude <= p.skid_height + kOnGroundMargin;
+  if (hp.on_ground) {
+    // resting on the skids, rotor at speed, controls at trim (ready to take off)
+    x[kPosD] = start.z_ground_W - p.skid_height + kRestingSkidPenetration;
+    for (int i = 0; i < 3; ++i) x[kVelU + i] = 0.0;
+  }
+  return hp;
+}
+
 }  // namespace helisim::dynamics

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// Steady straight-flight trim of the helicopter model: solve f(x, u) = 0 for the non-kinematic
-/// derivatives with the position derivative equal to the requested ground velocity.
+/// derivatives with the position derivative equal to the requested ground velocity; and the hover
+/// operating point a run starts from (HoverOperatingPoint), in the air or resting on the skids.
 
 #include <stdexcept>
 #include <string>
@@ -46,5 +47,40 @@ struct TrimError : std::runtime_error {
 /// line search, continued in the air speed from hover in steps of at most 4 m/s; converges to a
 /// residual below 1e-10 or throws TrimError.
 TrimResult Trim(const TrimRequest& req, const VehicleParams& p, const Environment& env);
+
+/// Where a run starts. The dynamics knows no terrain: the caller looks up the ground below the
+/// start point in its own world and passes its height.
+struct HoverStart {
+  double north = 0.0;                                ///< m, NED
+  double east = 0.0;                                 ///< m, NED
+  double altitude = 20.0;                            ///< m, above the ground below (north, east)
+  double heading = 0.0;                              ///< rad, yaw angle psi
+  double z_ground_W = 0.0;                           ///< m, NED down coordinate of the ground below the point
+  Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();  ///< m/s, steady wind at the start (air-mass velocity, NED)
+};
+
+/// A start with altitude <= skid_height + kOnGroundMargin (m) is on the ground.
+inline constexpr double kOnGroundMargin = 0.05;
+/// At an on-ground start the c.g. stands skid_height - kRestingSkidPenetration (m) above the
+/// ground: the skids, if level, that far into it, a little less than the static deflection of the
+/// default skids (about 5 mm), so the vehicle settles onto them (the trim's small roll and pitch
+/// put the lowest skid point some mm deeper).
+inline constexpr double kRestingSkidPenetration = 0.004;
+
+/// The operating point a run starts from.
+struct HoverPoint {
+  TrimResult trim;           ///< hover trim at the start (see HoverOperatingPoint)
+  State x0 = State::Zero();  ///< the initial state
+  bool on_ground = false;    ///< the start is on the skids
+};
+
+/// The hover operating point of a start:
+///   trim = Trim(hover at `heading` in `wind_W`, TrimRequest::altitude = altitude - z_ground_W);
+///   x0 = trim.x with pos = (north, east, z_ground_W - altitude).
+/// On the ground (altitude <= p.skid_height + kOnGroundMargin) the vehicle rests on its skids,
+/// rotor at speed and controls at trim, ready to take off: pos_d = z_ground_W - p.skid_height +
+/// kRestingSkidPenetration (the skid bottoms that far into flat ground), v_B = 0; attitude, rates,
+/// flapping and rotor states stay those of the trim. Throws TrimError as Trim does.
+HoverPoint HoverOperatingPoint(const HoverStart& start, const VehicleParams& p, const Environment& env);
 
 }  // namespace helisim::dynamics

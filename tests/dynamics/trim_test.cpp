@@ -1,5 +1,6 @@
 // Trim: hover and forward flight against the figures printed in the Handbook chapter
-// (Gavrilets 2015, ch. 15), plus invariances of the trim itself.
+// (Gavrilets 2015, ch. 15), plus invariances of the trim itself; the hover operating point a run
+// starts from, in the air and resting on the skids.
 
 #include "dynamics/trim.h"
 
@@ -7,6 +8,8 @@
 #include <iostream>
 
 #include <gtest/gtest.h>
+
+#include "dynamics/contact.h"
 
 namespace helisim::dynamics {
 namespace {
@@ -149,6 +152,87 @@ TEST(Trim, ThrowsWhenNoTrimExists) {
   Environment off;
   off.aerodynamics = false;
   EXPECT_THROW(Trim(TrimRequest{}, p, off), TrimError);
+}
+
+// A start over a hill (ground 12.5 m above the datum), 7 m above it, in a wind from the south-west.
+HoverStart HillStart(double altitude) {
+  HoverStart st;
+  st.north = 40.0;
+  st.east = -3.0;
+  st.altitude = altitude;
+  st.heading = 0.5;
+  st.z_ground_W = -12.5;
+  st.wind_W = Eigen::Vector3d(2.0, 1.5, 0.0);
+  return st;
+}
+
+TEST(HoverOperatingPoint, InTheAirIsTheTrimAtTheStartPoint) {
+  const VehicleParams p;
+  const Environment env;
+  const HoverStart st = HillStart(7.0);
+  const HoverPoint hp = HoverOperatingPoint(st, p, env);
+  EXPECT_FALSE(hp.on_ground);
+  EXPECT_LT(hp.trim.max_residual, 1e-10);
+  // the trim of the request the start stands for: hover at the heading in the wind, 19.5 m above the datum
+  TrimRequest req;
+  req.heading = st.heading;
+  req.altitude = 19.5;
+  req.wind_W = st.wind_W;
+  const TrimResult t = Trim(req, p, env);
+  EXPECT_EQ(hp.trim.x, t.x);
+  EXPECT_EQ(hp.trim.u.col, t.u.col);
+  EXPECT_EQ(hp.trim.u.ped, t.u.ped);
+  // x0: the trim state at the start point, nothing else changed
+  EXPECT_EQ(hp.x0[kPosN], 40.0);
+  EXPECT_EQ(hp.x0[kPosE], -3.0);
+  EXPECT_EQ(hp.x0[kPosD], -19.5);
+  EXPECT_EQ(hp.x0.segment(kVelU, kNumStates - kVelU), t.x.segment(kVelU, kNumStates - kVelU));
+  // an equilibrium there: hovering over the ground
+  Wind w;
+  w.v_W = st.wind_W;
+  State d;
+  Derivatives(0.0, hp.x0, hp.trim.u, w, p, env, &d);
+  EXPECT_LT(d.segment<3>(kPosN).norm(), 1e-10);
+  EXPECT_LT(d.segment(kVelU, kNumStates - kVelU).lpNorm<Eigen::Infinity>(), 1e-10);
+  // just above the on-ground margin is still in the air
+  const HoverPoint above = HoverOperatingPoint(HillStart(p.skid_height + kOnGroundMargin + 1e-3), p, env);
+  EXPECT_FALSE(above.on_ground);
+  EXPECT_DOUBLE_EQ(above.x0[kPosD], -12.5 - (p.skid_height + kOnGroundMargin + 1e-3));
+}
+
+TEST(HoverOperatingPoint, OnTheGroundRestsOnTheSkidsAtRest) {
+  const VehicleParams p;
+  const Environment env;
+  const SkidParams skids = SkidParamsFor(p);
+  const FlatTerrain ground(-12.5);
+  for (double altitude : {0.0, p.skid_height, p.skid_height + kOnGroundMargin}) {
+    SCOPED_TRACE(altitude);
+    const HoverPoint hp = HoverOperatingPoint(HillStart(altitude), p, env);
+    EXPECT_TRUE(hp.on_ground);
+    EXPECT_LT(hp.trim.max_residual, 1e-10);
+    EXPECT_EQ(hp.x0[kPosN], 40.0);
+    EXPECT_EQ(hp.x0[kPosE], -3.0);
+    EXPECT_NEAR(hp.x0[kPosD], -12.5 - p.skid_height + kRestingSkidPenetration, 1e-12);
+    // at rest relative to the ground
+    EXPECT_EQ(hp.x0[kVelU], 0.0);
+    EXPECT_EQ(hp.x0[kVelV], 0.0);
+    EXPECT_EQ(hp.x0[kVelW], 0.0);
+    // the skids touch (the trim's small roll and pitch put the lowest point some mm deeper than the
+    // c.g. height says), no crash; attitude, rates, flapping and rotor those of the trim
+    const double clearance = LowestSkidClearance(hp.x0, skids, ground);
+    EXPECT_LT(clearance, -kRestingSkidPenetration / 2);
+    EXPECT_GT(clearance, -skids.max_penetration / 2);
+    const ContactResult c = SkidContact(hp.x0, skids, ground);
+    EXPECT_GE(c.points_in_contact, 2);
+    EXPECT_FALSE(IsContactCrash(c, skids, nullptr));
+    EXPECT_EQ(hp.x0.segment(kQw, kNumStates - kQw), hp.trim.x.segment(kQw, kNumStates - kQw));
+  }
+}
+
+TEST(HoverOperatingPoint, ThrowsTheTrimError) {
+  VehicleParams heavy;
+  heavy.mass = 60.0;
+  EXPECT_THROW(HoverOperatingPoint(HillStart(7.0), heavy, Environment{}), TrimError);
 }
 
 }  // namespace
