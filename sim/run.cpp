@@ -15,6 +15,7 @@
 #include "sim/errors.h"
 #include "sim/fdi_outcome.h"
 #include "sim/navigation.h"
+#include "sim/start.h"
 #include "sim/wind.h"
 #include "sim/world.h"
 
@@ -230,19 +231,17 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
   sensors::SensorSuite suite(s.sensors, dt, s.seed);
   sensors::FaultInjector injector(s.faults, dt, s.seed);
 
-  // Trim in hover at the initial point (the altitude is above the terrain there), in the mean wind.
-  double z_ground = 0.0;
-  Eigen::Vector3d normal;
-  if (!world.GroundBelow(s.initial.north, s.initial.east, &z_ground, &normal)) z_ground = 0.0;
-  dynamics::TrimRequest req;
-  req.heading = s.initial.heading;
-  req.altitude = s.initial.altitude - z_ground;
-  req.wind_W = wind.Current(0.0).v_W;
+  // Trim in hover at the initial point (the altitude is above the terrain there), in the mean wind;
+  // the initial state there, or resting on the skids.
+  const dynamics::HoverStart start = HoverStartOf(s, world, wind);
+  const double z_ground = start.z_ground_W;
+  dynamics::HoverPoint hover;
   try {
-    result.trim = dynamics::Trim(req, s.vehicle, s.environment);
+    hover = dynamics::HoverOperatingPoint(start, s.vehicle, s.environment);
   } catch (const dynamics::TrimError& e) {
     throw SetupError(std::string("hover trim failed: ") + e.what());
   }
+  result.trim = hover.trim;
   // The controller is designed about trim in still air at heading 0 (it works in the heading frame).
   dynamics::TrimRequest design_req;
   design_req.altitude = s.initial.altitude;
@@ -258,15 +257,7 @@ RunResult Run(const Scenario& s, const RunOptions& options) {
   result.controller_spectral_radius = controller.closed_loop_spectral_radius();
   result.controller_min_damping = controller.closed_loop_min_damping();
 
-  State x = result.trim.x;
-  x[dynamics::kPosN] = s.initial.north;
-  x[dynamics::kPosE] = s.initial.east;
-  x[dynamics::kPosD] = z_ground - s.initial.altitude;
-  if (s.initial.altitude <= s.vehicle.skid_height + 0.05) {
-    // on the ground: resting on the skids, rotor at speed, controls at trim (ready to take off)
-    x[dynamics::kPosD] = z_ground - s.vehicle.skid_height + 0.004;
-    for (int i = 0; i < 3; ++i) x[dynamics::kVelU + i] = 0.0;
-  }
+  State x = hover.x0;
   std::vector<Setpoint> setpoints = s.setpoints;
   for (auto& sp : setpoints) sp.p_W.z() += z_ground;  // set-point altitudes are above the local ground
 
