@@ -66,13 +66,19 @@ double GaussMarkovAllanDeviation(double sigma_b, double tau, double T) {
   return std::sqrt(std::max(0.0, avar));
 }
 
+double WhiteNoiseVariance(const ChannelNoise& p, double dt_sample) {
+  return p.noise_density * p.noise_density / dt_sample + p.noise_sigma * p.noise_sigma;
+}
+
+double GaussMarkovTransition(const ChannelNoise& p, double dt_sample) { return std::exp(-dt_sample / p.bias_tau); }
+
 ChannelNoiseModel::ChannelNoiseModel(const ChannelNoise& p, double dt_sample, Rng rng) : p_(p), rng_(rng) {
   if (!(dt_sample > 0.0) || !std::isfinite(dt_sample)) {
     throw SensorConfigError("ChannelNoiseModel: dt_sample = " + std::to_string(dt_sample) +
                             ". Violated constraint: dt_sample > 0");
   }
-  sigma_d_ = std::sqrt(p.noise_density * p.noise_density / dt_sample + p.noise_sigma * p.noise_sigma);
-  phi_ = std::exp(-dt_sample / p.bias_tau);
+  sigma_d_ = std::sqrt(WhiteNoiseVariance(p, dt_sample));
+  phi_ = GaussMarkovTransition(p, dt_sample);
   gm_drive_ = p.bias_sigma * std::sqrt(std::max(0.0, 1.0 - phi_ * phi_));
   rw_step_ = p.random_walk * std::sqrt(dt_sample);
   if (p.turn_on_bias_sigma > 0.0) turn_on_ = p.turn_on_bias_sigma * rng_.Normal();

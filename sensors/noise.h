@@ -75,6 +75,11 @@ double GaussMarkovAllanDeviation(double sigma_b, double tau, double T);
 constexpr double kGmAllanPeakRatio = 0.6174;
 constexpr double kGmAllanPeakTauRatio = 1.893;
 
+/// Variance of the white term per sample, sigma_d^2 = N^2 / dt_sample + sigma_w^2 (unit^2).
+double WhiteNoiseVariance(const ChannelNoise& p, double dt_sample);
+/// Transition of the Gauss-Markov bias over one sample, phi = exp(-dt_sample / tau).
+double GaussMarkovTransition(const ChannelNoise& p, double dt_sample);
+
 /// The stateful error process of one channel. Draw order per sample (fixed, so that a stream is
 /// reproducible): white, Gauss-Markov, random walk; a term whose coefficient is zero draws nothing.
 /// The turn-on bias and the initial Gauss-Markov state are drawn at construction, in that order.

@@ -96,12 +96,6 @@ ChannelNoise BaroDefault() {
   return n;
 }
 
-Eigen::Matrix3d Misalignment(double xy, double xz, double yx, double yz, double zx, double zy) {
-  Eigen::Matrix3d m;
-  m << 1.0, xy, xz, yx, 1.0, yz, zx, zy, 1.0;
-  return m;
-}
-
 std::string FormatNumber(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
@@ -337,6 +331,12 @@ int TicksOf(double rate_hz, double control_dt) {
 }
 }  // namespace
 
+int SampleTicks(const SensorParams& p, Group g, double control_dt) { return TicksOf(GroupRate(p, g), control_dt); }
+
+int LatencyTicks(const GpsParams& p, double control_dt) {
+  return static_cast<int>(std::lround(p.latency / control_dt));
+}
+
 std::string ValidateSensorParams(const SensorParams& p, double control_dt) {
   if (!(control_dt > 0.0) || !std::isfinite(control_dt)) {
     return "control_dt = " + FormatNumber(control_dt) + ". Violated constraint: control_dt > 0";
@@ -391,57 +391,44 @@ Eigen::Vector3d EarthField_W(const MagParams& p) {
 SensorSuite::SensorSuite(const SensorParams& p, double control_dt, uint64_t master_seed) : p_(p), dt_(control_dt) {
   const std::string e = ValidateSensorParams(p, control_dt);
   if (!e.empty()) throw SensorConfigError("sensors: " + e);
-  for (int g = 0; g < kNumGroups; ++g) ticks_[g] = TicksOf(GroupRate(p, static_cast<Group>(g)), control_dt);
-  gps_latency_ticks_ = static_cast<int>(std::lround(p.gps.latency / control_dt));
+  for (int g = 0; g < kNumGroups; ++g) ticks_[g] = SampleTicks(p, static_cast<Group>(g), control_dt);
+  gps_latency_ticks_ = LatencyTicks(p.gps, control_dt);
   noise_.reserve(kNumChannels);
   for (int c = 0; c < kNumChannels; ++c) {
     const auto ch = static_cast<Channel>(c);
     noise_.emplace_back(p.noise[c], ticks_[GroupOf(ch)] * control_dt,
                         Rng::ForComponent(master_seed, std::string("sensors.") + ChannelName(ch)));
   }
-  R_SB_imu_ = MountRotation(p.imu.roll, p.imu.pitch, p.imu.yaw).transpose();
-  R_SB_mag_ = MountRotation(p.mag.roll, p.mag.pitch, p.mag.yaw).transpose();
-  const auto& i = p.imu;
-  M_gyro_ = Misalignment(i.gyro_mis_xy, i.gyro_mis_xz, i.gyro_mis_yx, i.gyro_mis_yz, i.gyro_mis_zx, i.gyro_mis_zy);
-  M_acc_ = Misalignment(i.acc_mis_xy, i.acc_mis_xz, i.acc_mis_yx, i.acc_mis_yz, i.acc_mis_zx, i.acc_mis_zy);
-  const auto& m = p.mag;
-  soft_ << m.soft_xx, m.soft_xy, m.soft_xz, m.soft_yx, m.soft_yy, m.soft_yz, m.soft_zx, m.soft_zy, m.soft_zz;
-  hard_ = Eigen::Vector3d(m.hard_x, m.hard_y, m.hard_z);
-  B_W_ = EarthField_W(m);
-  r_imu_ = Eigen::Vector3d(i.pos_x, i.pos_y, i.pos_z);
-  r_gps_ = Eigen::Vector3d(p.gps.pos_x, p.gps.pos_y, p.gps.pos_z);
-  r_sonar_ = Eigen::Vector3d(p.sonar.pos_x, p.sonar.pos_y, p.sonar.pos_z);
+  geometry_ = SensorGeometryOf(p);
   gps_line_.assign(gps_latency_ticks_ + 1, Eigen::Matrix<double, 6, 1>::Zero());
 }
 
 Readings SensorSuite::Sample(const TruthSample& s, const RangeFinderWorld* world) {
-  const Eigen::Matrix3d R_WB = s.q_WB.normalized().toRotationMatrix();
-  auto due = [&](Group g) { return s.tick % ticks_[g] == 0; };
-  auto put3 = [&](Channel c0, const Eigen::Vector3d& x) {
-    for (int k = 0; k < 3; ++k) readings_.value[c0 + k] = noise_[c0 + k].Sample(x[k]);
-  };
-  for (int g = 0; g < kNumGroups; ++g) readings_.fresh[g] = due(static_cast<Group>(g));
-
-  // GPS delay line: push the true antenna state of this tick
-  {
-    Eigen::Matrix<double, 6, 1> a;
-    a.head<3>() = s.p_W + R_WB * r_gps_;
-    a.tail<3>() = s.v_W + R_WB * s.w_B.cross(r_gps_);
-    gps_head_ = (gps_head_ + 1) % static_cast<int>(gps_line_.size());
-    gps_line_[gps_head_] = a;
-    if (gps_count_ < static_cast<int>(gps_line_.size())) ++gps_count_;
-  }
+  for (int g = 0; g < kNumGroups; ++g) readings_.fresh[g] = s.tick % ticks_[g] == 0;
   if (!has_baro_ref_) {
     has_baro_ref_ = true;
     baro_ref_down_ = s.p_W.z();
   }
+  // the ideal values of the groups due, and of the GPS at every tick (its delay line)
+  std::array<bool, kNumGroups> groups = readings_.fresh;
+  groups[kGroupGps] = true;
+  const IdealValues ideal = IdealReadings(geometry_, s, baro_ref_down_, world, groups);
+  auto put = [&](Channel c0, int n) {
+    for (int k = 0; k < n; ++k) readings_.value[c0 + k] = noise_[c0 + k].Sample(ideal.value[c0 + k]);
+  };
 
-  if (readings_.fresh[kGroupGyro]) put3(kGyroX, M_gyro_ * (R_SB_imu_ * s.w_B));
-  if (readings_.fresh[kGroupAcc]) {
-    const Eigen::Vector3d f_imu = s.f_B + s.dw_B.cross(r_imu_) + s.w_B.cross(s.w_B.cross(r_imu_));
-    put3(kAccX, M_acc_ * (R_SB_imu_ * f_imu));
+  // GPS delay line: push the true antenna state of this tick
+  {
+    Eigen::Matrix<double, 6, 1> a;
+    for (int k = 0; k < 6; ++k) a[k] = ideal.value[kGpsX + k];
+    gps_head_ = (gps_head_ + 1) % static_cast<int>(gps_line_.size());
+    gps_line_[gps_head_] = a;
+    if (gps_count_ < static_cast<int>(gps_line_.size())) ++gps_count_;
   }
-  if (readings_.fresh[kGroupMag]) put3(kMagX, soft_ * (R_SB_mag_ * (R_WB.transpose() * B_W_)) + hard_);
+
+  if (readings_.fresh[kGroupGyro]) put(kGyroX, 3);
+  if (readings_.fresh[kGroupAcc]) put(kAccX, 3);
+  if (readings_.fresh[kGroupMag]) put(kMagX, 3);
   if (readings_.fresh[kGroupGps]) {
     // oldest available entry if the line is not yet full (start of the run)
     const int n = static_cast<int>(gps_line_.size());
@@ -450,21 +437,15 @@ Readings SensorSuite::Sample(const TruthSample& s, const RangeFinderWorld* world
     for (int k = 0; k < 6; ++k) readings_.value[kGpsX + k] = noise_[kGpsX + k].Sample(a[k]);
   }
   if (readings_.fresh[kGroupSonar]) {
-    const Eigen::Vector3d dir_W = R_WB.col(2);
-    const double tilt = std::acos(std::clamp(dir_W.z(), -1.0, 1.0));
-    std::optional<double> hit;
-    if (world != nullptr && tilt <= p_.sonar.beam_half_angle) {
-      hit = world->CastRay(s.p_W + R_WB * r_sonar_, dir_W, p_.sonar.max_range);
-    }
-    if (hit && *hit <= p_.sonar.max_range) {
-      readings_.value[kSonar] = noise_[kSonar].Sample(*hit);
+    if (ideal.sonar_echo) {
+      put(kSonar, 1);
     } else {
       noise_[kSonar].Skip();  // same draws either way: the stream does not depend on the terrain
       readings_.value[kSonar] = p_.sonar.out_of_range_value;
     }
   }
-  if (readings_.fresh[kGroupRpm]) readings_.value[kRpm] = noise_[kRpm].Sample(s.omega_rotor);
-  if (readings_.fresh[kGroupBaro]) readings_.value[kBaroAlt] = noise_[kBaroAlt].Sample(-(s.p_W.z() - baro_ref_down_));
+  if (readings_.fresh[kGroupRpm]) put(kRpm, 1);
+  if (readings_.fresh[kGroupBaro]) put(kBaroAlt, 1);
   return readings_;
 }
 

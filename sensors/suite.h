@@ -5,7 +5,8 @@
 /// error model of noise.h, each sensor at its own rate on integer control ticks.
 ///
 /// Measurement equations (frames: W = NED, B = FRD body at the c.g., S = sensor frame; R_BS from
-/// the mount angles, R_BS = Rz(yaw) Ry(pitch) Rx(roll); r = mount point in B, m):
+/// the mount angles, R_BS = Rz(yaw) Ry(pitch) Rx(roll); r = mount point in B, m), implemented once
+/// in measurement_model.h (IdealReadings), on which the suite adds the GPS delay and the noise:
 ///   gyro   = (I + M_g) R_SB w_B
 ///   acc    = (I + M_a) R_SB (f_B + dw_B x r + w_B x (w_B x r))
 ///   mag    = S_soft R_SB R_BW B_W + h_hard,  B_W = F (cos I cos D, cos I sin D, sin I)  (uT)
@@ -34,6 +35,7 @@
 
 #include "dynamics/param_spec.h"
 #include "sensors/measurement.h"
+#include "sensors/measurement_model.h"
 #include "sensors/noise.h"
 #include "sensors/truth.h"
 
@@ -131,6 +133,12 @@ struct SensorParams {
 /// Rate of group g in p (gyro and acc: imu.rate_hz; gps: gps.rate_hz; ...), Hz.
 double GroupRate(const SensorParams& p, Group g);
 
+/// Control ticks per sample of group g, 1 / (GroupRate(p, g) control_dt), or -1 unless that is a
+/// whole number >= 1 (within 1e-6).
+int SampleTicks(const SensorParams& p, Group g, double control_dt);
+/// The GPS latency in control ticks, round(latency / control_dt).
+int LatencyTicks(const GpsParams& p, double control_dt);
+
 /// Validates every field range, every rate (must divide 1/control_dt: an integer number of ticks
 /// per sample), the GPS latency (a whole number of ticks), the soft-iron matrix (det > 0).
 /// Empty string when valid, else one message naming the key path, value and constraint, e.g.
@@ -170,8 +178,7 @@ class SensorSuite {
   std::array<int, kNumGroups> ticks_{};
   int gps_latency_ticks_ = 0;
   std::vector<ChannelNoiseModel> noise_;  // indexed by Channel
-  Eigen::Matrix3d R_SB_imu_, R_SB_mag_, M_gyro_, M_acc_, soft_;
-  Eigen::Vector3d r_imu_, r_gps_, r_sonar_, hard_, B_W_;
+  SensorGeometry geometry_;
   Readings readings_;
   // GPS delay line: ring of true antenna (p, v) of the last latency + 1 ticks
   std::vector<Eigen::Matrix<double, 6, 1>> gps_line_;
