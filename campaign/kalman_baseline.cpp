@@ -1,5 +1,6 @@
 #include "campaign/kalman_baseline.h"
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -9,13 +10,17 @@
 #include <Eigen/Geometry>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "common/controls.h"
 #include "dynamics/linearize.h"
 #include "dynamics/trim.h"
 #include "dynamics/vehicle.h"
+#include "sensors/measurement_model.h"
 #include "sensors/noise.h"
 #include "sensors/rng.h"
 #include "sensors/suite.h"
 #include "sim/errors.h"
+#include "sim/start.h"
+#include "sim/wind.h"
 #include "sim/world.h"
 
 namespace helisim::campaign {
@@ -36,76 +41,46 @@ constexpr int kNdryden = 8;
 // staircase's singular values below ~1e-8 numerical noise
 constexpr double kObservabilityTol = 1e-7;
 
-// --- the noise-free measurement equations of sensors/suite.h ---
-
-struct SensorGeometry {
-  Eigen::Matrix3d R_SB_imu, M_gyro, M_acc, R_SB_mag, soft;
-  Eigen::Vector3d r_imu, r_gps, r_sonar, hard, B_W;
-  double z_ground = 0.0;       // m, NED z of the flat ground below the start (sonar)
-  double baro_ref_down = 0.0;  // m, NED z of the first sample (baro zero)
-};
-
-Eigen::Matrix3d Misalignment(double xy, double xz, double yx, double yz, double zx, double zy) {
-  Eigen::Matrix3d m;
-  m << 1.0, xy, xz, yx, 1.0, yz, zx, zy, 1.0;
-  return m;
-}
-
-SensorGeometry GeometryOf(const sensors::SensorParams& p, double z_ground, double baro_ref_down) {
-  SensorGeometry g;
-  const auto& i = p.imu;
-  g.R_SB_imu = sensors::MountRotation(i.roll, i.pitch, i.yaw).transpose();
-  g.R_SB_mag = sensors::MountRotation(p.mag.roll, p.mag.pitch, p.mag.yaw).transpose();
-  g.M_gyro = Misalignment(i.gyro_mis_xy, i.gyro_mis_xz, i.gyro_mis_yx, i.gyro_mis_yz, i.gyro_mis_zx, i.gyro_mis_zy);
-  g.M_acc = Misalignment(i.acc_mis_xy, i.acc_mis_xz, i.acc_mis_yx, i.acc_mis_yz, i.acc_mis_zx, i.acc_mis_zy);
-  const auto& m = p.mag;
-  g.soft << m.soft_xx, m.soft_xy, m.soft_xz, m.soft_yx, m.soft_yy, m.soft_yz, m.soft_zx, m.soft_zy, m.soft_zz;
-  g.hard = Eigen::Vector3d(m.hard_x, m.hard_y, m.hard_z);
-  g.B_W = sensors::EarthField_W(m);
-  g.r_imu = Eigen::Vector3d(i.pos_x, i.pos_y, i.pos_z);
-  g.r_gps = Eigen::Vector3d(p.gps.pos_x, p.gps.pos_y, p.gps.pos_z);
-  g.r_sonar = Eigen::Vector3d(p.sonar.pos_x, p.sonar.pos_y, p.sonar.pos_z);
-  g.z_ground = z_ground;
-  g.baro_ref_down = baro_ref_down;
-  return g;
-}
-
-// The ideal (noise-free, undelayed) value of channel c at state x with the input u and wind in
-// force; the GPS channels give the antenna's current value (the latency is modelled outside).
-double IdealMeasurement(const SensorGeometry& g, const dynamics::VehicleParams& veh, const dynamics::Environment& env,
-                        SensorChannel c, const State& x, const dynamics::Controls& u, const dynamics::Wind& wind) {
-  const Eigen::Matrix3d R_WB = dynamics::AttitudeOf(x).normalized().toRotationMatrix();
-  const Eigen::Vector3d p_W = x.segment<3>(dynamics::kPosN);
+// The truth the sensors see at state x with the input u and wind in force (the specific force and
+// the angular acceleration only for the accelerometers, the one group that needs them).
+sensors::TruthSample TruthAt(const State& x, const dynamics::Controls& u, const dynamics::Wind& wind,
+                             const dynamics::VehicleParams& veh, const dynamics::Environment& env, bool accelerations) {
+  sensors::TruthSample t;
+  t.p_W = x.segment<3>(dynamics::kPosN);
+  t.q_WB = dynamics::AttitudeOf(x);
+  const Eigen::Matrix3d R_WB = t.q_WB.normalized().toRotationMatrix();
   const Eigen::Vector3d v_B = x.segment<3>(dynamics::kVelU);
-  const Eigen::Vector3d w_B = x.segment<3>(dynamics::kP);
-  switch (sensors::GroupOf(c)) {
-    case sensors::kGroupGyro:
-      return (g.M_gyro * (g.R_SB_imu * w_B))[c - sensors::kGyroX];
-    case sensors::kGroupAcc: {
-      State xdot;
-      dynamics::AuxOutputs aux;
-      dynamics::Derivatives(0.0, x, u, wind, veh, env, &xdot, &aux);
-      const Eigen::Vector3d dw_B = xdot.segment<3>(dynamics::kP);
-      const Eigen::Vector3d f_imu = aux.specific_force_B + dw_B.cross(g.r_imu) + w_B.cross(w_B.cross(g.r_imu));
-      return (g.M_acc * (g.R_SB_imu * f_imu))[c - sensors::kAccX];
-    }
-    case sensors::kGroupMag:
-      return (g.soft * (g.R_SB_mag * (R_WB.transpose() * g.B_W)) + g.hard)[c - sensors::kMagX];
-    case sensors::kGroupGps:
-      if (c <= sensors::kGpsZ) return (p_W + R_WB * g.r_gps)[c - sensors::kGpsX];
-      return (R_WB * v_B + R_WB * w_B.cross(g.r_gps))[c - sensors::kGpsVx];
-    case sensors::kGroupSonar: {
-      const Eigen::Vector3d origin = p_W + R_WB * g.r_sonar;
-      return (g.z_ground - origin.z()) / R_WB(2, 2);
-    }
-    case sensors::kGroupRpm:
-      return x[dynamics::kOmega];
-    case sensors::kGroupBaro:
-      return -(p_W.z() - g.baro_ref_down);
-    default:
-      return 0.0;
+  t.v_W = R_WB * v_B;
+  t.w_B = x.segment<3>(dynamics::kP);
+  t.omega_rotor = x[dynamics::kOmega];
+  if (accelerations) {
+    State xdot;
+    dynamics::AuxOutputs aux;
+    dynamics::Derivatives(0.0, x, u, wind, veh, env, &xdot, &aux);
+    t.dw_B = xdot.segment<3>(dynamics::kP);
+    t.f_B = aux.specific_force_B;
   }
+  return t;
 }
+
+// The ideal (noise-free, undelayed) value of one channel at state x with the input u and wind in
+// force (sensors/measurement_model.h); the GPS channels give the antenna's current value (the
+// latency is modelled outside).
+struct ChannelMeasurement {
+  sensors::SensorGeometry geometry;
+  double baro_ref_down = 0.0;  // m, NED z of the first sample (baro zero)
+  const dynamics::VehicleParams* vehicle = nullptr;
+  const dynamics::Environment* environment = nullptr;
+  SensorChannel channel = sensors::kGyroX;
+
+  double operator()(const State& x, const dynamics::Controls& u, const dynamics::Wind& wind) const {
+    const sensors::Group group = sensors::GroupOf(channel);
+    std::array<bool, sensors::kNumGroups> groups{};
+    groups[group] = true;
+    const sensors::TruthSample truth = TruthAt(x, u, wind, *vehicle, *environment, group == sensors::kGroupAcc);
+    return sensors::IdealReadings(geometry, truth, baro_ref_down, nullptr, groups).value[channel];
+  }
+};
 
 dynamics::Wind WindPlus(const dynamics::Wind& w0, const Eigen::Matrix<double, kNwind, 1>& d) {
   dynamics::Wind w = w0;
@@ -127,39 +102,28 @@ VectorXd ErrorRateAtTrim(const State& x0, const dynamics::Controls& u, const dyn
   return e;
 }
 
-// The operating point of a (possibly perturbed) scenario: as sim/run.cpp sets it up.
+// The operating point of a (possibly perturbed) scenario: the one sim/run.cpp starts from.
 struct OperatingPoint {
-  dynamics::TrimResult trim;
-  State x0 = State::Zero();  // trim state at the initial position
+  State x0 = State::Zero();  // the run's initial state: at the hover trim, in the air or on the skids
   dynamics::Controls u0;     // saturated trim controls
   dynamics::Wind wind0;      // mean wind (+ gusts at t = 0)
-  double z_ground = 0.0;
 };
 
 OperatingPoint TrimAt(const sim::Scenario& s, bool perturbed) {
   OperatingPoint op;
-  sim::World world(s.world);
-  Eigen::Vector3d normal;
-  if (!world.GroundBelow(s.initial.north, s.initial.east, &op.z_ground, &normal)) op.z_ground = 0.0;
-  const double sp = s.wind.mean_speed;
-  op.wind0.v_W =
-      Eigen::Vector3d(-sp * std::cos(s.wind.mean_direction), -sp * std::sin(s.wind.mean_direction), s.wind.mean_down);
-  for (const auto& g : s.gusts) op.wind0.v_W += GustVelocity_W(g, 0.0);
-  dynamics::TrimRequest req;
-  req.heading = s.initial.heading;
-  req.altitude = s.initial.altitude - op.z_ground;
-  req.wind_W = op.wind0.v_W;
+  const sim::World world(s.world);
+  const sim::WindModel wind(s.wind, s.gusts, 0);  // only its value at t = 0: no draws
+  const dynamics::HoverStart start = sim::HoverStartOf(s, world, wind);
+  op.wind0.v_W = start.wind_W;
+  dynamics::HoverPoint hover;
   try {
-    op.trim = dynamics::Trim(req, s.vehicle, s.environment);
+    hover = dynamics::HoverOperatingPoint(start, s.vehicle, s.environment);
   } catch (const dynamics::TrimError& e) {
     throw sim::SetupError(std::string("Kalman baseline: hover trim failed") +
                           (perturbed ? " for the vehicle with perturbed parameters" : "") + ": " + e.what());
   }
-  op.x0 = op.trim.x;
-  op.x0[dynamics::kPosN] = s.initial.north;
-  op.x0[dynamics::kPosE] = s.initial.east;
-  op.x0[dynamics::kPosD] = op.z_ground - s.initial.altitude;
-  op.u0 = dynamics::Saturate(op.trim.u, s.vehicle);
+  op.x0 = hover.x0;
+  op.u0 = dynamics::Saturate(hover.trim.u, s.vehicle);
   return op;
 }
 
@@ -169,12 +133,9 @@ struct OutputJacobian {
   Eigen::RowVectorXd Cx, Du, Dw;
 };
 
-OutputJacobian LinearizeOutput(const SensorGeometry& g, const sim::Scenario& s, const OperatingPoint& op,
-                               SensorChannel c) {
-  const auto& veh = s.vehicle;
-  const auto& env = s.environment;
+OutputJacobian LinearizeOutput(const ChannelMeasurement& h_of, const OperatingPoint& op) {
   OutputJacobian j;
-  j.h0 = IdealMeasurement(g, veh, env, c, op.x0, op.u0, op.wind0);
+  j.h0 = h_of(op.x0, op.u0, op.wind0);
   j.Cx.resize(kNx);
   j.Du.resize(kNu);
   j.Dw.resize(kNwind);
@@ -185,8 +146,8 @@ OutputJacobian LinearizeOutput(const SensorGeometry& g, const sim::Scenario& s, 
     const double h = 1e-6 * scale;
     VectorXd d = VectorXd::Zero(kNx);
     d[i] = h;
-    const double yp = IdealMeasurement(g, veh, env, c, dynamics::ApplyError(op.x0, d), op.u0, op.wind0);
-    const double ym = IdealMeasurement(g, veh, env, c, dynamics::ApplyError(op.x0, -d), op.u0, op.wind0);
+    const double yp = h_of(dynamics::ApplyError(op.x0, d), op.u0, op.wind0);
+    const double ym = h_of(dynamics::ApplyError(op.x0, -d), op.u0, op.wind0);
     j.Cx[i] = (yp - ym) / (2.0 * h);
   }
   const VectorXd u0 = dynamics::ControlsToVector(op.u0);
@@ -195,17 +156,15 @@ OutputJacobian LinearizeOutput(const SensorGeometry& g, const sim::Scenario& s, 
     VectorXd up = u0, um = u0;
     up[i] += h;
     um[i] -= h;
-    j.Du[i] = (IdealMeasurement(g, veh, env, c, op.x0, dynamics::ControlsFromVector(up), op.wind0) -
-               IdealMeasurement(g, veh, env, c, op.x0, dynamics::ControlsFromVector(um), op.wind0)) /
+    j.Du[i] = (h_of(op.x0, dynamics::ControlsFromVector(up), op.wind0) -
+               h_of(op.x0, dynamics::ControlsFromVector(um), op.wind0)) /
               (2.0 * h);
   }
   for (int i = 0; i < kNwind; ++i) {
     const double h = 1e-6 * std::max(1.0, i < 3 ? std::abs(op.wind0.v_W[i]) : 0.0);
     Eigen::Matrix<double, kNwind, 1> d = Eigen::Matrix<double, kNwind, 1>::Zero();
     d[i] = h;
-    j.Dw[i] = (IdealMeasurement(g, veh, env, c, op.x0, op.u0, WindPlus(op.wind0, d)) -
-               IdealMeasurement(g, veh, env, c, op.x0, op.u0, WindPlus(op.wind0, -d))) /
-              (2.0 * h);
+    j.Dw[i] = (h_of(op.x0, op.u0, WindPlus(op.wind0, d)) - h_of(op.x0, op.u0, WindPlus(op.wind0, -d))) / (2.0 * h);
   }
   return j;
 }
@@ -403,12 +362,19 @@ fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sens
   const sim::Scenario s = perturbed ? PerturbedScenario(scenario, error_fraction, error_seed) : scenario;
   const double dt = s.dt();
   const sensors::Group group = sensors::GroupOf(channel);
-  const int n_ticks = static_cast<int>(std::lround(1.0 / (sensors::GroupRate(s.sensors, group) * dt)));
-  if (n_ticks < 1) throw sim::UsageError("Kalman baseline: sensor rate above the control rate");
+  const int n_ticks = sensors::SampleTicks(s.sensors, group, dt);
+  if (n_ticks < 1) {
+    throw sim::UsageError("Kalman baseline: the sensor rate must divide the control rate (whole ticks per sample)");
+  }
   const double period = n_ticks * dt;
 
   const OperatingPoint op = TrimAt(s, perturbed);
-  const SensorGeometry geo = GeometryOf(s.sensors, op.z_ground, op.x0[dynamics::kPosD]);
+  ChannelMeasurement measurement;
+  measurement.geometry = sensors::SensorGeometryOf(s.sensors);
+  measurement.baro_ref_down = op.x0[dynamics::kPosD];
+  measurement.vehicle = &s.vehicle;
+  measurement.environment = &s.environment;
+  measurement.channel = channel;
 
   // plant, ZOH over one tick in (du, dwind)
   const dynamics::LinearModel lin = dynamics::Linearize(op.x0, op.u0, op.wind0, s.vehicle, s.environment);
@@ -437,11 +403,11 @@ fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sens
   }
 
   // GPS latency: delay line of L - 1 scalars
-  const int latency = group == sensors::kGroupGps ? static_cast<int>(std::lround(s.sensors.gps.latency / dt)) : 0;
+  const int latency = group == sensors::kGroupGps ? sensors::LatencyTicks(s.sensors.gps, dt) : 0;
   const int nd = latency >= 2 ? latency - 1 : 0;
   const int nf = kNx + nw + nd;
 
-  const OutputJacobian oj = LinearizeOutput(geo, s, op, channel);
+  const OutputJacobian oj = LinearizeOutput(measurement, op);
 
   // fast model xi_k = [dx_{k-1}; x_w,{k-1}; delay], y_k = H xi_k + J v_k
   MatrixXd F = MatrixXd::Zero(nf, nf), G = MatrixXd::Zero(nf, kNu), Q = MatrixXd::Zero(nf, nf);
@@ -509,7 +475,7 @@ fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sens
   sys.C.leftCols(nf) = sf * H;
   int k = nf;
   if (has_gm) {
-    const double phi = std::exp(-period / noise.bias_tau);
+    const double phi = sensors::GaussMarkovTransition(noise, period);
     sys.A(k, k) = phi;
     sys.Q(k, k) = noise.bias_sigma * noise.bias_sigma * (1.0 - phi * phi);
     sys.C(0, k) = 1.0;
@@ -520,9 +486,9 @@ fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sens
     sys.Q(k, k) = rw_var;
     sys.C(0, k) = 1.0;
   }
-  sys.R = MatrixXd::Constant(1, 1,
-                             noise.noise_density * noise.noise_density / period +
-                                 noise.noise_sigma * noise.noise_sigma + noise.resolution * noise.resolution / 12.0);
+  // white noise plus the quantization's uniform error
+  sys.R =
+      MatrixXd::Constant(1, 1, sensors::WhiteNoiseVariance(noise, period) + noise.resolution * noise.resolution / 12.0);
   std::vector<std::string> names = lin.state_names;
   if (turb) {
     for (const char* w :
@@ -535,7 +501,7 @@ fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sens
   if (has_rw) names.push_back("bias_rw");
   PruneStructurallyUnobservable(&sys, &names);
   if (state_names) *state_names = names;
-  sys.inputs = {"u_col", "u_lat", "u_lon", "u_ped"};
+  sys.inputs.assign(common::kControlNames.begin(), common::kControlNames.end());
   sys.outputs = {sensors::ChannelName(channel)};
   sys.input_offset = dynamics::ControlsToVector(op.u0);
   sys.output_offset = VectorXd::Constant(1, sf * oj.h0 + noise.constant_bias);

@@ -9,10 +9,12 @@
 ///
 /// ## The model of one channel (sample period T = N dt, dt = control period, N = ticks per sample)
 /// Built at the control tick, then lifted to T:
-///  1. Plant: the 16-element error state dx of dynamics/linearize.h about the hover trim (trimmed
-///     in the mean wind, at the initial heading and altitude, exactly as sim/run.cpp does), with
-///     the 4 controls and the 6 wind components [dv_W (m/s); dw_B (rad/s)] held over each tick
-///     (zero-order hold, matrix exponential): dx_{k+1} = Ad dx_k + Bd du_k + Ed dwind_k.
+///  1. Plant: the 16-element error state dx of dynamics/linearize.h about the run's initial state
+///     (dynamics::HoverOperatingPoint of sim::HoverStartOf, the point sim::Run starts from: hover
+///     trim in the mean wind at the initial heading and altitude, or, for a start on the ground,
+///     resting on the skids; the ground contact itself is not modelled), with the 4 controls and the 6 wind components
+///     [dv_W (m/s); dw_B (rad/s)] held over each tick (zero-order hold, matrix exponential): dx_{k+1} = Ad dx_k + Bd
+///     du_k + Ed dwind_k.
 ///  2. Turbulence: the 8-state Dryden shaping filters of sim/wind.h (u: 1, v+r: 3, w+q: 3, p: 1),
 ///     in real time x_w' = (A_n / T_i) x_w + e_1 sqrt(c / T_i) n (c = 2 for the first-order u and p
 ///     filters, 1 for the 3-state groups; n unit white noise), T_i = L_i / V, V = max(airspeed at
@@ -23,9 +25,9 @@
 ///     at t_k. The state is xi_k = [dx_{k-1}; x_w,{k-1}] so that
 ///       xi_{k+1} = F xi_k + G v_k + w_k,   y_k = H xi_k + J v_k,
 ///     H = [Cx Ad, (Cx Ed + Dw) Cw], J = Cx Bd + Du, with Cx, Du, Dw the derivatives of the
-///     noise-free measurement (sensors/suite.h equations: mount rotation, misalignment, lever arm,
-///     Earth field, soft/hard iron, GPS antenna) in state, input and wind (accelerometers: through
-///     the specific force and the angular acceleration).
+///     noise-free measurement (sensors::IdealReadings, the suite's own equations: mount rotation,
+///     misalignment, lever arm, Earth field, soft/hard iron, GPS antenna) in state, input and wind
+///     (accelerometers: through the specific force and the angular acceleration).
 ///  4. GPS latency of L ticks (L >= 1): a delay line of L - 1 scalar states carries the antenna
 ///     value, y_k = m_{k-L}.
 ///  5. Lifted to the sensor period: F_T = F^N, G_T = sum_{i<N} F^i G (the input of the sample is
@@ -53,8 +55,7 @@
 /// inputs are measured), the discrete gusts (not modelled), and the variation of the input within
 /// a slow sensor's period.
 ///
-/// Channels: every channel except sonar is modelled (sonar: flat ground at the initial point's
-/// ground height, ignoring its out-of-range output).
+/// Channels: every channel except sonar is modelled (the sonar's out-of-range output is not linear).
 
 #include <cstdint>
 #include <string>

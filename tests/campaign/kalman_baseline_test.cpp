@@ -1,7 +1,8 @@
 // The Kalman baseline's linear model: it reproduces the nonlinear simulator's open-loop response,
 // its observable part drops what a channel cannot see, the Dryden part has the spec's variances,
-// and on a fault-free closed-loop flight the tuned predictor's innovations match their predicted
-// variance and are no larger than those of the 20%-off filter.
+// on a fault-free closed-loop flight the tuned predictor's innovations match their predicted
+// variance and are no larger than those of the 20%-off filter, and it is built at the point the
+// run starts from, also on the ground.
 #include "campaign/kalman_baseline.h"
 
 #include <algorithm>
@@ -210,6 +211,34 @@ TEST(KalmanBaseline, OpenLoopStepResponseMatchesTheNonlinearSimulator) {
     EXPECT_GT(max_resp, 1e-4) << "the step must move the channel";
     EXPECT_LT(max_err, 0.05 * max_resp);
   }
+}
+
+// The baseline linearizes where sim::Run starts: the same trim controls and the GPS antenna where
+// the run's first noise-free reading has it, in the air and resting on the skids (a start on a 5 %
+// slope, 0.1 m above it: on the ground; the baseline used to place it 0.1 m up in the air).
+TEST(KalmanBaseline, StartsWhereTheRunStartsAlsoOnTheGround) {
+  for (const char* altitude : {"20", "0.1"}) {
+    SCOPED_TRACE(std::string("initial altitude ") + altitude);
+    sim::Scenario s = test_util::DefaultScenario(
+        0.05, {{"initial", std::string("{north: 40, east: -3, altitude: ") + altitude + ", heading_deg: 30}"},
+               {"world", "{terrain: slope, slope: {normal_W: [-0.05, 0, -1], point_W: [0, 0, 0]}}"}});
+    s.sensors.noise = sensors::IdealChannelNoise();
+    sim::MemoryLog log;
+    const sim::RunResult r = test_util::FlyScenario(s, &log);
+    ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.status_reason;
+    const bool on_ground = std::string(altitude) == "0.1";
+    EXPECT_EQ(log.Column("pos_z")[0] > -2.0 - s.vehicle.skid_height, on_ground);  // ground at z = -2 there
+    for (const std::string name : {"gps_x", "gps_y", "gps_z", "baro_alt", "gyro_x"}) {
+      SCOPED_TRACE(name);
+      const fdi::LinearGaussianSystem sys = LinearSensorSystem(s, Ch(name), 0.0, 0);
+      EXPECT_EQ(sys.input_offset, dynamics::ControlsToVector(dynamics::Saturate(r.trim.u, s.vehicle)));
+      EXPECT_NEAR(sys.output_offset[0], log.Column(name)[0], 1e-9);
+    }
+  }
+  // with the default sensors a bank builds for an on-ground start
+  const sim::Scenario ground = test_util::DefaultScenario(60.0, {{"initial", "{altitude: 0}"}});
+  const fdi::Bank bank = KalmanBaselineBank(ground, {"gyro_x", "acc_z", "gps_z"}, 0.0, 0);
+  EXPECT_EQ(bank.models.size(), 3u);
 }
 
 TEST(KalmanBaseline, ObservablePartDropsWhatTheChannelCannotSee) {
