@@ -33,9 +33,9 @@ using SensorChannel = sensors::Channel;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSqrt3 = 1.73205080756887729353;
-constexpr int kNx = dynamics::kNumErrorStates;  // 16
-constexpr int kNu = dynamics::kNumInputs;       // 4
-constexpr int kNwind = 6;                       // dv_W (3), dw_B (3)
+constexpr int kNx = dynamics::kNumErrorStates;    // 16
+constexpr int kNu = dynamics::kNumInputs;         // 4
+constexpr int kNwind = dynamics::kNumWindInputs;  // dv_W (3), dw_B (3)
 constexpr int kNdryden = 8;
 // rank tolerance of the observable part: the slow hover modes at 100 Hz make the observability
 // staircase's singular values below ~1e-8 numerical noise
@@ -82,26 +82,6 @@ struct ChannelMeasurement {
   }
 };
 
-dynamics::Wind WindPlus(const dynamics::Wind& w0, const Eigen::Matrix<double, kNwind, 1>& d) {
-  dynamics::Wind w = w0;
-  w.v_W += d.head<3>();
-  w.w_B += d.tail<3>();
-  return w;
-}
-
-// Error-state rate at dx = 0 for a wind perturbation (the kinematic rows do not depend on the wind).
-VectorXd ErrorRateAtTrim(const State& x0, const dynamics::Controls& u, const dynamics::Wind& wind,
-                         const dynamics::VehicleParams& veh, const dynamics::Environment& env) {
-  State xd;
-  dynamics::Derivatives(0.0, x0, u, wind, veh, env, &xd);
-  VectorXd e(kNx);
-  e.segment<3>(0) = xd.segment<3>(dynamics::kPosN);
-  e.segment<3>(3) = xd.segment<3>(dynamics::kVelU);
-  e.segment<3>(6) = x0.segment<3>(dynamics::kP);
-  e.segment<7>(9) = xd.segment<7>(dynamics::kP);
-  return e;
-}
-
 // The operating point of a (possibly perturbed) scenario: the one sim/run.cpp starts from.
 struct OperatingPoint {
   State x0 = State::Zero();  // the run's initial state: at the hover trim, in the air or on the skids
@@ -140,10 +120,7 @@ OutputJacobian LinearizeOutput(const ChannelMeasurement& h_of, const OperatingPo
   j.Du.resize(kNu);
   j.Dw.resize(kNwind);
   for (int i = 0; i < kNx; ++i) {
-    double scale = 1.0;
-    if (i < 6) scale = std::max(1.0, std::abs(op.x0[dynamics::kPosN + i]));
-    if (i >= 9) scale = std::max(1.0, std::abs(op.x0[dynamics::kP + (i - 9)]));
-    const double h = 1e-6 * scale;
+    const double h = dynamics::ErrorStateStep(op.x0, i);
     VectorXd d = VectorXd::Zero(kNx);
     d[i] = h;
     const double yp = h_of(dynamics::ApplyError(op.x0, d), op.u0, op.wind0);
@@ -161,26 +138,14 @@ OutputJacobian LinearizeOutput(const ChannelMeasurement& h_of, const OperatingPo
               (2.0 * h);
   }
   for (int i = 0; i < kNwind; ++i) {
-    const double h = 1e-6 * std::max(1.0, i < 3 ? std::abs(op.wind0.v_W[i]) : 0.0);
-    Eigen::Matrix<double, kNwind, 1> d = Eigen::Matrix<double, kNwind, 1>::Zero();
+    const double h = dynamics::WindStep(op.wind0, i);
+    dynamics::WindVector d = dynamics::WindVector::Zero();
     d[i] = h;
-    j.Dw[i] = (h_of(op.x0, op.u0, WindPlus(op.wind0, d)) - h_of(op.x0, op.u0, WindPlus(op.wind0, -d))) / (2.0 * h);
+    j.Dw[i] =
+        (h_of(op.x0, op.u0, dynamics::WindPlus(op.wind0, d)) - h_of(op.x0, op.u0, dynamics::WindPlus(op.wind0, -d))) /
+        (2.0 * h);
   }
   return j;
-}
-
-// d(error rate) / d(wind) at the operating point (16 x 6).
-MatrixXd WindInputMatrix(const sim::Scenario& s, const OperatingPoint& op) {
-  MatrixXd E(kNx, kNwind);
-  for (int i = 0; i < kNwind; ++i) {
-    const double h = 1e-6 * std::max(1.0, i < 3 ? std::abs(op.wind0.v_W[i]) : 0.0);
-    Eigen::Matrix<double, kNwind, 1> d = Eigen::Matrix<double, kNwind, 1>::Zero();
-    d[i] = h;
-    E.col(i) = (ErrorRateAtTrim(op.x0, op.u0, WindPlus(op.wind0, d), s.vehicle, s.environment) -
-                ErrorRateAtTrim(op.x0, op.u0, WindPlus(op.wind0, -d), s.vehicle, s.environment)) /
-               (2.0 * h);
-  }
-  return E;
 }
 
 // Van Loan: Phi = e^{A h}, Qd = int_0^h e^{A s} B B' e^{A' s} ds.
@@ -378,7 +343,7 @@ fdi::LinearGaussianSystem LinearSensorSystem(const sim::Scenario& scenario, sens
 
   // plant, ZOH over one tick in (du, dwind)
   const dynamics::LinearModel lin = dynamics::Linearize(op.x0, op.u0, op.wind0, s.vehicle, s.environment);
-  const MatrixXd Ew = WindInputMatrix(s, op);
+  const MatrixXd Ew = dynamics::LinearizeWind(op.x0, op.u0, op.wind0, s.vehicle, s.environment);
   MatrixXd mz = MatrixXd::Zero(kNx + kNu + kNwind, kNx + kNu + kNwind);
   mz.topLeftCorner(kNx, kNx) = lin.A * dt;
   mz.block(0, kNx, kNx, kNu) = lin.B * dt;

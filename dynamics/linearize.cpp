@@ -1,5 +1,6 @@
 #include "dynamics/linearize.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -44,18 +45,23 @@ Eigen::Matrix3d RightJacobianInverse(const Eigen::Vector3d& phi) {
   return Eigen::Matrix3d::Identity() + 0.5 * S + c * S * S;
 }
 
-// error-state derivative at x0 (+) dx with controls u
-Eigen::VectorXd ErrorRate(const State& x0, const Eigen::VectorXd& dx, const Controls& u, const Wind& wind,
-                          const VehicleParams& p, const Environment& env) {
-  const State x = ApplyError(x0, dx);
+// error-state derivative at the state x whose rotation error is dtheta, with controls u
+Eigen::VectorXd ErrorRateAt(const State& x, const Eigen::Vector3d& dtheta, const Controls& u, const Wind& wind,
+                            const VehicleParams& p, const Environment& env) {
   State xd;
   Derivatives(0.0, x, u, wind, p, env, &xd);
   Eigen::VectorXd e(kNumErrorStates);
   e.segment<3>(0) = xd.segment<3>(kPosN);
   e.segment<3>(3) = xd.segment<3>(kVelU);
-  e.segment<3>(6) = RightJacobianInverse(dx.segment<3>(6)) * x.segment<3>(kP);
+  e.segment<3>(6) = RightJacobianInverse(dtheta) * x.segment<3>(kP);
   e.segment<7>(9) = xd.segment<7>(kP);  // p, q, r, a1, b1, Omega, gov_int
   return e;
+}
+
+// error-state derivative at x0 (+) dx with controls u
+Eigen::VectorXd ErrorRate(const State& x0, const Eigen::VectorXd& dx, const Controls& u, const Wind& wind,
+                          const VehicleParams& p, const Environment& env) {
+  return ErrorRateAt(ApplyError(x0, dx), dx.segment<3>(6), u, wind, p, env);
 }
 
 }  // namespace
@@ -82,6 +88,14 @@ Eigen::VectorXd ErrorBetween(const State& x0, const State& x) {
   return e;
 }
 
+double ErrorStateStep(const State& x0, int j) {
+  // 1e-6 times the element's size (at least 1)
+  double scale = 1.0;
+  if (j < 6) scale = std::max(1.0, std::abs(x0[kPosN + j]));
+  if (j >= 9) scale = std::max(1.0, std::abs(x0[kP + (j - 9)]));
+  return 1e-6 * scale;
+}
+
 Eigen::VectorXd ControlsToVector(const Controls& u) {
   Eigen::VectorXd v(kNumInputs);
   v << u.col, u.lat, u.lon, u.ped;
@@ -106,13 +120,9 @@ LinearModel Linearize(const State& x0, const Controls& u0, const Wind& wind, con
                    "dtheta_z", "p",     "q",     "r",     "a1",    "b1",    "omega",    "gov_int"};
   m.input_names = {"col", "lat", "lon", "ped"};
 
-  // step per error element: 1e-6 times the element's size (at least 1)
   const Eigen::VectorXd e0 = ErrorBetween(x0, x0);  // zero; keeps the scaling code uniform
   for (int j = 0; j < kNumErrorStates; ++j) {
-    double scale = 1.0;
-    if (j < 6) scale = std::max(1.0, std::abs(x0[kPosN + j]));
-    if (j >= 9) scale = std::max(1.0, std::abs(x0[kP + (j - 9)]));
-    const double h = 1e-6 * scale;
+    const double h = ErrorStateStep(x0, j);
     Eigen::VectorXd dp = e0, dm = e0;
     dp[j] += h;
     dm[j] -= h;
@@ -129,6 +139,30 @@ LinearModel Linearize(const State& x0, const Controls& u0, const Wind& wind, con
                  (2.0 * h);
   }
   return m;
+}
+
+Wind WindPlus(const Wind& w, const WindVector& d) {
+  Wind out = w;
+  out.v_W += d.head<3>();
+  out.w_B += d.tail<3>();
+  return out;
+}
+
+double WindStep(const Wind& w, int i) { return 1e-6 * std::max(1.0, i < 3 ? std::abs(w.v_W[i]) : 0.0); }
+
+Eigen::MatrixXd LinearizeWind(const State& x0, const Controls& u0, const Wind& wind, const VehicleParams& p,
+                              const Environment& env) {
+  Eigen::MatrixXd E(kNumErrorStates, kNumWindInputs);
+  const Eigen::Vector3d no_rotation = Eigen::Vector3d::Zero();
+  for (int i = 0; i < kNumWindInputs; ++i) {
+    const double h = WindStep(wind, i);
+    WindVector d = WindVector::Zero();
+    d[i] = h;
+    E.col(i) = (ErrorRateAt(x0, no_rotation, u0, WindPlus(wind, d), p, env) -
+                ErrorRateAt(x0, no_rotation, u0, WindPlus(wind, -d), p, env)) /
+               (2.0 * h);
+  }
+  return E;
 }
 
 }  // namespace helisim::dynamics

@@ -25,6 +25,11 @@ constexpr int kNumInputs = 4;
 Eigen::VectorXd ControlsToVector(const Controls& u);
 Controls ControlsFromVector(const Eigen::VectorXd& v);
 
+/// The central-difference step of error element j (0..15) at x0: 1e-6 max(1, |element of x0|) for
+/// the position, velocity and the rate, flapping, rotor-speed and governor elements (j < 6, j >= 9),
+/// 1e-6 for the rotation (6 <= j < 9). Linearize's and the Kalman baseline's output Jacobian's.
+double ErrorStateStep(const State& x0, int j);
+
 /// dx' = A dx + B du, continuous time. A: 16x16, B: 16x4.
 struct LinearModel {
   Eigen::MatrixXd A, B;
@@ -38,6 +43,24 @@ struct LinearModel {
 /// one-sided (halved) columns of B.
 LinearModel Linearize(const State& x0, const Controls& u0, const Wind& wind, const VehicleParams& p,
                       const Environment& env);
+
+/// Number of wind inputs of the linear models: d = [dv_W (3, m/s, NED); dw_B (3, rad/s)], the two
+/// parts of Wind.
+constexpr int kNumWindInputs = 6;
+using WindVector = Eigen::Matrix<double, kNumWindInputs, 1>;
+
+/// w + d: v_W += d[0..2], w_B += d[3..5].
+Wind WindPlus(const Wind& w, const WindVector& d);
+
+/// The central-difference step of wind input i (0..5) about w: 1e-6 max(1, |v_W,i|) for the
+/// velocity (i < 3), 1e-6 for the rates.
+double WindStep(const Wind& w, int i);
+
+/// The wind-input matrix E of dx' = A dx + B du + E dwind at (x0, u0, wind): 16 x 6, central
+/// differences with WindStep, evaluated at x0 itself (the kinematic rows, position and rotation,
+/// are zero: they do not see the wind).
+Eigen::MatrixXd LinearizeWind(const State& x0, const Controls& u0, const Wind& wind, const VehicleParams& p,
+                              const Environment& env);
 
 /// x0 (+) dx: adds the error (16-vector) to x0; the attitude is q0 (x) exp(dtheta/2), normalised.
 State ApplyError(const State& x0, const Eigen::VectorXd& dx16);

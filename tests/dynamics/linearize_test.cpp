@@ -1,5 +1,6 @@
 // Linearization: error-state maps, analytic entries of A, agreement of the linear model with
-// the nonlinear model for small perturbations, and the eigenvalue structure at hover.
+// the nonlinear model for small perturbations, the eigenvalue structure at hover, and the wind
+// input matrix against the air-relative velocity.
 
 #include "dynamics/linearize.h"
 
@@ -142,6 +143,42 @@ TEST(Linearize, PredictsSmallPerturbationsOfTheNonlinearModel) {
   EXPECT_LT(e_step, 0.03);
   EXPECT_LT(e_hover_half, 0.6 * e_hover);
   EXPECT_LT(e_step_half, 0.6 * e_step);
+}
+
+// The forces see the air-relative velocity v_B - R_BW v_W: a wind change dv_W acts on every
+// non-kinematic rate as the body velocity change -R_BW dv_W does, E_v = -A_v R_BW. The kinematic
+// rows (position and rotation) do not see the wind.
+TEST(Linearize, WindInputActsThroughTheAirRelativeVelocity) {
+  const VehicleParams p;
+  const Environment env;
+  TrimRequest req;
+  req.speed = 5.0;
+  req.heading = 0.7;
+  req.wind_W = Eigen::Vector3d(2.0, -1.0, 0.3);
+  const TrimResult t = Trim(req, p, env);
+  Wind w;
+  w.v_W = req.wind_W;
+  const LinearModel lin = Linearize(t.x, t.u, w, p, env);
+  const Eigen::MatrixXd E = LinearizeWind(t.x, t.u, w, p, env);
+  ASSERT_EQ(E.rows(), kNumErrorStates);
+  ASSERT_EQ(E.cols(), kNumWindInputs);
+  const Eigen::Matrix3d R_BW = AttitudeOf(t.x).normalized().toRotationMatrix().transpose();
+  const Eigen::MatrixXd expect = -lin.A.middleCols(3, 3) * R_BW;
+  for (int r : {3, 4, 5, 9, 10, 11, 12, 13, 14, 15}) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(E(r, c), expect(r, c), 1e-5 * (1.0 + std::abs(expect(r, c)))) << "row " << r << " col " << c;
+    }
+  }
+  for (int r : {0, 1, 2, 6, 7, 8}) EXPECT_EQ(E.row(r).norm(), 0.0) << "row " << r;
+  EXPECT_GT(E.block(3, 0, 3, 3).norm(), 0.01);  // the drag of the air
+  EXPECT_GT(E.block(9, 3, 3, 3).norm(), 0.01);  // rotational gusts move the rotor
+  // the steps
+  EXPECT_EQ(WindStep(w, 0), 2e-6);
+  EXPECT_EQ(WindStep(w, 2), 1e-6);
+  EXPECT_EQ(WindStep(w, 4), 1e-6);
+  EXPECT_EQ(ErrorStateStep(t.x, 15), 1e-6 * std::max(1.0, std::abs(t.x[kGovInt])));
+  EXPECT_EQ(ErrorStateStep(t.x, 14), 1e-6 * t.x[kOmega]);
+  EXPECT_EQ(ErrorStateStep(t.x, 7), 1e-6);
 }
 
 TEST(Linearize, HoverEigenvaluesShowFlapCoupledRollAndPitchModes) {
