@@ -8,6 +8,7 @@
 #include "sim/errors.h"
 #include "sim/run.h"
 #include "sim/scenario.h"
+#include "sim/start.h"
 
 namespace helisim::sim {
 namespace {
@@ -37,20 +38,20 @@ ClosedLoop::ClosedLoop(const Scenario& s, const Options& o) : sc_(s), o_(o), n_t
   const double dt = s.dt();
   world_ = std::make_unique<World>(s.world);
 
-  // Trim in hover at the initial point (the altitude is above the terrain there), in the mean wind.
+  // Trim in hover at the initial point (the altitude is above the terrain there), in the mean wind;
+  // the initial state there, or resting on the skids.
   double z_ground = 0.0;
   Eigen::Vector3d normal;
   if (!world_->GroundBelow(s.initial.north, s.initial.east, &z_ground, &normal)) z_ground = 0.0;
   wind_ = std::make_unique<WindStage>(s.wind, s.gusts, DeriveSeed(s.seed, "wind"), dt, z_ground);
-  dynamics::TrimRequest req;
-  req.heading = s.initial.heading;
-  req.altitude = s.initial.altitude - z_ground;
-  req.wind_W = wind_->model().Current(0.0).v_W;
+  const dynamics::HoverStart start = HoverStartOf(s, *world_, wind_->model());
+  dynamics::HoverPoint hover;
   try {
-    trim_ = dynamics::Trim(req, s.vehicle, s.environment);
+    hover = dynamics::HoverOperatingPoint(start, s.vehicle, s.environment);
   } catch (const dynamics::TrimError& e) {
     throw SetupError(std::string("hover trim failed: ") + e.what());
   }
+  trim_ = hover.trim;
   // The controller is designed about trim in still air at heading 0 (it works in the heading frame).
   dynamics::TrimRequest design_req;
   design_req.altitude = s.initial.altitude;
@@ -65,15 +66,7 @@ ClosedLoop::ClosedLoop(const Scenario& s, const Options& o) : sc_(s), o_(o), n_t
   HoverController controller(s.controller, design_trim, lin, s.vehicle, dt);
 
   dynamics::State& x = s_.x;
-  x = trim_.x;
-  x[dynamics::kPosN] = s.initial.north;
-  x[dynamics::kPosE] = s.initial.east;
-  x[dynamics::kPosD] = z_ground - s.initial.altitude;
-  if (s.initial.altitude <= s.vehicle.skid_height + 0.05) {
-    // on the ground: resting on the skids, rotor at speed, controls at trim (ready to take off)
-    x[dynamics::kPosD] = z_ground - s.vehicle.skid_height + 0.004;
-    for (int i = 0; i < 3; ++i) x[dynamics::kVelU + i] = 0.0;
-  }
+  x = hover.x0;
   std::vector<Setpoint> setpoints = s.setpoints;
   for (auto& sp : setpoints) sp.p_W.z() += z_ground;  // set-point altitudes are above the local ground
   control_ = std::make_unique<ControlStage>(std::move(controller), std::move(setpoints), s.manoeuvres, s.vehicle,
