@@ -4,8 +4,9 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <sstream>
+#include <system_error>
 
+#include "common/file.h"
 #include "common/format.h"
 
 namespace helisim::common {
@@ -41,35 +42,88 @@ std::string RangeText(double min, double max, const std::string& key, const std:
   return key + " finite";
 }
 
-YAML::Node ParseFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+std::string SyntaxError(const std::string& origin, const YAML::Exception& e) {
+  return origin + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+         ": YAML syntax error: " + e.msg;
+}
+
+// The one document of `text` (a second document is an error); a null node for an empty text.
+YAML::Node ParseText(const std::string& text, const std::string& origin) {
   try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(ss.str());
+    std::vector<YAML::Node> docs = YAML::LoadAll(text);
     if (docs.size() > 1) {
       const YAML::Mark m = docs[1].Mark();
-      throw InputError(path + ":" + std::to_string(m.line + 1) +
-                       ":1: a second YAML document ('---'): a file holds one");
+      throw InputError(
+          origin + ":" + std::to_string(m.line + 1) + ":1: a second YAML document ('---'): a file holds one",
+          {origin, m.line + 1, 1, ""});
     }
     return docs.empty() ? YAML::Node() : docs[0];
   } catch (const YAML::Exception& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                     ": YAML syntax error: " + e.msg);
+    throw InputError(SyntaxError(origin, e), {origin, e.mark.line + 1, e.mark.column + 1, ""});
   }
+}
+
+YAML::Node ParseFile(const std::string& path) { return ParseText(ReadWholeFile(path, "file"), path); }
+
+// "<n> entries, expected <m>" (the wording of every list-length error)
+std::string CountText(size_t count, const char* what, long expected) {
+  return std::to_string(count) + " " + what + ", expected " + std::to_string(expected);
 }
 
 }  // namespace
 
+std::optional<double> ParseYamlNumber(std::string_view s) {
+  if (s == ".nan" || s == ".NaN" || s == ".NAN") return std::numeric_limits<double>::quiet_NaN();
+  std::string_view body = s;
+  bool negative = false;
+  if (!body.empty() && (body[0] == '+' || body[0] == '-')) {
+    negative = body[0] == '-';
+    body.remove_prefix(1);
+  }
+  if (body == ".inf" || body == ".Inf" || body == ".INF")
+    return negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  // a digit or the point first: from_chars alone would take "inf", "nan" and "infinity"
+  if (body.empty() || !(std::isdigit(static_cast<unsigned char>(body[0])) || body[0] == '.')) return std::nullopt;
+  double v = 0.0;
+  const char* end = body.data() + body.size();
+  const auto r = std::from_chars(body.data(), end, v);
+  if (r.ec != std::errc() || r.ptr != end) return std::nullopt;
+  return negative ? -v : v;
+}
+
+std::optional<long> ParseYamlInteger(std::string_view s) {
+  std::string_view body = s;
+  bool negative = false;
+  if (!body.empty() && (body[0] == '+' || body[0] == '-')) {
+    negative = body[0] == '-';
+    body.remove_prefix(1);
+  }
+  int base = 10;
+  if (body.size() > 2 && body[0] == '0' && (body[1] == 'x' || body[1] == 'o')) {
+    base = body[1] == 'x' ? 16 : 8;
+    body.remove_prefix(2);
+  }
+  if (body.empty() || !std::isxdigit(static_cast<unsigned char>(body[0]))) return std::nullopt;
+  // read as unsigned magnitude, so that the most negative long reads too
+  unsigned long magnitude = 0;
+  const char* end = body.data() + body.size();
+  const auto r = std::from_chars(body.data(), end, magnitude, base);
+  if (r.ec != std::errc() || r.ptr != end) return std::nullopt;
+  const unsigned long limit = static_cast<unsigned long>(std::numeric_limits<long>::max()) + (negative ? 1u : 0u);
+  if (magnitude > limit) return std::nullopt;
+  if (!negative) return static_cast<long>(magnitude);
+  return magnitude == limit ? std::numeric_limits<long>::min() : -static_cast<long>(magnitude);
+}
+
 YamlMap::YamlMap(YAML::Node node, YAML::Node out, std::string file, std::string dir, std::string path,
-                 const Overrides* overrides)
+                 const Overrides* overrides, bool includes)
     : node_(std::move(node)),
       out_(std::move(out)),
       file_(std::move(file)),
       dir_(std::move(dir)),
       path_(std::move(path)),
       overrides_(overrides),
+      includes_(includes),
       read_(std::make_shared<std::set<std::string>>()) {
   // yaml-cpp keeps duplicate keys and node[key] finds the first: a second `mass:` appended to a
   // file would be ignored silently, so a duplicate is an error
@@ -79,8 +133,9 @@ YamlMap::YamlMap(YAML::Node node, YAML::Node out, std::string file, std::string 
     const std::string k = kv.first.Scalar();
     const auto it = seen.find(k);
     if (it != seen.end()) {
-      throw InputError(Where(kv.first) + ": " + KeyPath(k) + ": duplicate key (first at line " +
-                       std::to_string(it->second.line + 1) + ", column " + std::to_string(it->second.column + 1) + ")");
+      Throw(kv.first, KeyPath(k), nullptr,
+            "duplicate key (first at line " + std::to_string(it->second.line + 1) + ", column " +
+                std::to_string(it->second.column + 1) + ")");
     }
     seen.emplace(k, kv.first.Mark());
   }
@@ -88,21 +143,23 @@ YamlMap::YamlMap(YAML::Node node, YAML::Node out, std::string file, std::string 
 
 YamlMap YamlMap::LoadFile(const std::string& path, const Overrides* overrides) {
   YAML::Node root = ParseFile(path);
-  if (!root.IsMap()) throw InputError(path + ":1:1: the file must be a YAML mapping (key: value lines)");
+  if (!root.IsMap())
+    throw InputError(path + ":1:1: the file must be a YAML mapping (key: value lines)", {path, 1, 1, ""});
   return YamlMap(root, YAML::Node(YAML::NodeType::Map), path, DirOf(path), "", overrides);
 }
 
 YamlMap YamlMap::LoadString(const std::string& text, const std::string& name, const Overrides* overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                     ": YAML syntax error: " + e.msg);
-  }
+  YAML::Node root = ParseText(text, name);
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  if (!root.IsMap()) throw InputError(name + ":1:1: the document must be a YAML mapping");
+  if (!root.IsMap()) throw InputError(name + ":1:1: the document must be a YAML mapping", {name, 1, 1, ""});
   return YamlMap(root, YAML::Node(YAML::NodeType::Map), name, ".", "", overrides);
+}
+
+YamlMap YamlMap::LoadDocument(const std::string& text, const std::string& origin) {
+  YAML::Node root = ParseText(text, origin);
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw InputError(origin + ":1:1: the document must be a YAML mapping", {origin, 1, 1, ""});
+  return YamlMap(root, YAML::Node(YAML::NodeType::Map), origin, ".", "", nullptr, false);
 }
 
 std::string YamlMap::KeyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
@@ -121,6 +178,13 @@ InputLocation YamlMap::Locate(const YAML::Node& node, const std::string& key_pat
   return {file_, m.line + 1, m.column + 1, key_path};
 }
 
+void YamlMap::Throw(const YAML::Node& at, const std::string& key_path, const YAML::Node* value, const std::string& text,
+                    const std::string* location_key) const {
+  const std::string shown = value ? " = " + Scalar(*value) : "";
+  throw InputError(Where(at) + ": " + key_path + shown + ": " + text,
+                   Locate(at, location_key ? *location_key : key_path));
+}
+
 YAML::Node YamlMap::Get(const std::string& key) const {
   if (overrides_) {
     const std::string kp = KeyPath(key);
@@ -130,7 +194,7 @@ YAML::Node YamlMap::Get(const std::string& key) const {
         try {
           return YAML::Load(v);
         } catch (const YAML::Exception& e) {
-          throw InputError("override " + k + " = '" + v + "': YAML syntax error: " + e.msg);
+          throw InputError("override " + k + " = '" + v + "': YAML syntax error: " + e.msg, {"", 0, 0, k});
         }
       }
     }
@@ -158,15 +222,39 @@ std::vector<std::string> YamlMap::Keys() const {
   return keys;
 }
 
+void YamlMap::CheckKeys(const std::vector<std::string>& required, const std::vector<std::string>& optional) const {
+  std::set<std::string> allowed(required.begin(), required.end());
+  allowed.insert(optional.begin(), optional.end());
+  if (node_.IsMap()) {
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.Scalar();
+      if (allowed.count(k)) continue;
+      std::string list;
+      for (const auto& list_key : required) list += (list.empty() ? "" : ", ") + list_key;
+      for (const auto& list_key : optional) list += (list.empty() ? "" : ", ") + list_key;
+      Throw(kv.first, KeyPath(k), nullptr,
+            "unknown key" + (path_.empty() ? std::string() : " in " + path_) + " (allowed: " + list + ")");
+    }
+  }
+  for (const auto& k : required)
+    if (!Has(k)) FailMissing(k, "");
+}
+
 void YamlMap::Fail(const std::string& key, const std::string& constraint) const {
-  YAML::Node n = node_.IsMap() ? node_[key] : YAML::Node();
-  throw InputError(Where(n) + ": " + KeyPath(key) + " = " + Scalar(Get(key)) + ": " + constraint,
-                   Locate(n, KeyPath(key)));
+  const YAML::Node n = node_.IsMap() ? node_[key] : YAML::Node();
+  const YAML::Node value = Get(key);  // Scalar() writes an absent value as null
+  Throw(n, KeyPath(key), &value, constraint);
 }
 
 void YamlMap::FailHere(const std::string& what) const {
-  throw InputError(Where(node_) + ": " + (path_.empty() ? std::string("(top level)") : path_) + ": " + what,
-                   Locate(node_, path_));
+  Throw(node_, path_.empty() ? std::string("(top level)") : path_, nullptr, what, &path_);
+}
+
+void YamlMap::FailMissing(const std::string& key, const std::string& what) const {
+  // named at the mapping that lacks the key; location().key is the key's own path
+  const std::string key_path = KeyPath(key);
+  Throw(node_, path_.empty() ? std::string("(top level)") : path_, nullptr,
+        "missing required key '" + key + "'" + (what.empty() ? "" : " (" + what + ")"), &key_path);
 }
 
 double YamlMap::Number(const std::string& key, double def, double min, double max, const std::string& unit) {
@@ -175,12 +263,9 @@ double YamlMap::Number(const std::string& key, double def, double min, double ma
   double v = def;
   if (n.IsDefined() && n.IsNull()) Fail(key, "no value given (remove the key to take the default)");
   if (n.IsDefined() && !n.IsNull()) {
-    if (!n.IsScalar()) Fail(key, "expected a number" + (unit.empty() || unit == "-" ? "" : " (" + unit + ")"));
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(key, "expected a number" + (unit.empty() || unit == "-" ? "" : " (" + unit + ")"));
-    }
+    const std::optional<double> parsed = n.IsScalar() ? ParseYamlNumber(n.Scalar()) : std::nullopt;
+    if (!parsed) Fail(key, "expected a number" + (unit.empty() || unit == "-" ? "" : " (" + unit + ")"));
+    v = *parsed;
   }
   // infinity only where the range is open that way (e.g. a sensor without saturation)
   if (std::isnan(v) || (std::isinf(v) && !(v == min || v == max))) Fail(key, "expected a finite number");
@@ -190,8 +275,18 @@ double YamlMap::Number(const std::string& key, double def, double min, double ma
 }
 
 double YamlMap::RequiredNumber(const std::string& key, double min, double max, const std::string& unit) {
-  if (!Has(key)) FailHere("missing required key '" + key + "' (a number" + (unit.empty() ? "" : ", " + unit) + ")");
+  if (!Has(key)) FailMissing(key, "a number" + (unit.empty() ? "" : ", " + unit));
   return Number(key, 0.0, min, max, unit);
+}
+
+double YamlMap::AnyNumber(const std::string& key) {
+  if (!Has(key)) FailMissing(key, "a number");
+  MarkRead(key);
+  const YAML::Node n = Get(key);
+  const std::optional<double> v = n.IsScalar() ? ParseYamlNumber(n.Scalar()) : std::nullopt;
+  if (!v) Fail(key, "expected a number");
+  out_[key] = FormatDouble(*v);
+  return *v;
 }
 
 long YamlMap::Integer(const std::string& key, long def, long min, long max) {
@@ -200,17 +295,19 @@ long YamlMap::Integer(const std::string& key, long def, long min, long max) {
   long v = def;
   if (n.IsDefined() && n.IsNull()) Fail(key, "no value given (remove the key to take the default)");
   if (n.IsDefined() && !n.IsNull()) {
-    if (!n.IsScalar()) Fail(key, "expected an integer");
-    try {
-      v = n.as<long>();
-    } catch (const YAML::Exception&) {
-      Fail(key, "expected an integer");
-    }
+    const std::optional<long> parsed = n.IsScalar() ? ParseYamlInteger(n.Scalar()) : std::nullopt;
+    if (!parsed) Fail(key, "expected an integer");
+    v = *parsed;
   }
   if (v < min || v > max)
     Fail(key, "Violated constraint: " + std::to_string(min) + " <= " + key + " <= " + std::to_string(max));
   out_[key] = v;
   return v;
+}
+
+long YamlMap::RequiredInteger(const std::string& key, long min, long max) {
+  if (!Has(key)) FailMissing(key, "an integer");
+  return Integer(key, 0, min, max);
 }
 
 bool YamlMap::Bool(const std::string& key, bool def) {
@@ -244,7 +341,7 @@ std::string YamlMap::String(const std::string& key, const std::string& def) {
 }
 
 std::string YamlMap::RequiredString(const std::string& key) {
-  if (!Has(key)) FailHere("missing required key '" + key + "' (a string)");
+  if (!Has(key)) FailMissing(key, "a string");
   return String(key, "");
 }
 
@@ -257,6 +354,13 @@ std::string YamlMap::Choice(const std::string& key, const std::string& def, cons
   Fail(key, "expected one of: " + list);
 }
 
+double YamlMap::Element(const YAML::Node& e, const std::string& element_path, bool any) const {
+  const std::optional<double> v = e.IsScalar() ? ParseYamlNumber(e.Scalar()) : std::nullopt;
+  if (!v) Throw(e, element_path, &e, "expected a number");
+  if (!any && !std::isfinite(*v)) Throw(e, element_path, &e, "expected a finite number");
+  return *v;
+}
+
 std::vector<double> YamlMap::Numbers(const std::string& key, const std::vector<double>& def, size_t count, double min,
                                      double max, const std::string& unit) {
   MarkRead(key);
@@ -266,14 +370,9 @@ std::vector<double> YamlMap::Numbers(const std::string& key, const std::vector<d
     if (!n.IsSequence() || n.size() != count)
       Fail(key, "expected a list of " + std::to_string(count) + " numbers" + (unit.empty() ? "" : " (" + unit + ")"));
     v.clear();
-    for (const auto& e : n) {
-      double x = 0;
-      try {
-        x = e.as<double>();
-      } catch (const YAML::Exception&) {
-        Fail(key, "expected a list of " + std::to_string(count) + " numbers");
-      }
-      if (!std::isfinite(x) || x < min || x > max)
+    for (size_t i = 0; i < n.size(); ++i) {
+      const double x = Element(n[i], KeyPath(key) + "[" + std::to_string(i) + "]", false);
+      if (x < min || x > max)
         Fail(key, "element " + FormatDouble(x) + " violates " + RangeText(min, max, key + "[i]", unit));
       v.push_back(x);
     }
@@ -298,6 +397,51 @@ std::vector<double> YamlMap::NumberList(const std::string& key, const std::vecto
   return Numbers(key, def, count, min, max, unit);
 }
 
+std::vector<double> YamlMap::AnyNumbers(const std::string& key, long count) {
+  if (!Has(key)) FailMissing(key, "a list of numbers");
+  MarkRead(key);
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) Fail(key, "expected a list of numbers");
+  if (count >= 0 && static_cast<long>(n.size()) != count) Fail(key, CountText(n.size(), "entries", count));
+  std::vector<double> v;
+  YAML::Node seq(YAML::NodeType::Sequence);
+  seq.SetStyle(YAML::EmitterStyle::Flow);
+  for (size_t i = 0; i < n.size(); ++i) {
+    v.push_back(Element(n[i], KeyPath(key) + "[" + std::to_string(i) + "]", true));
+    seq.push_back(FormatDouble(v.back()));
+  }
+  out_[key] = seq;
+  return v;
+}
+
+std::vector<std::vector<double>> YamlMap::AnyNumberRows(const std::string& key, long rows, long cols,
+                                                        bool allow_empty) {
+  if (!Has(key)) FailMissing(key, "a list of rows");
+  MarkRead(key);
+  const YAML::Node n = Get(key);
+  if (!n.IsSequence()) Fail(key, "expected a list of rows");
+  std::vector<std::vector<double>> v;
+  YAML::Node out(YAML::NodeType::Sequence);
+  out_[key] = out;
+  if (allow_empty && n.size() == 0) return v;
+  if (static_cast<long>(n.size()) != rows) Fail(key, CountText(n.size(), "rows", rows));
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string row_path = KeyPath(key) + "[" + std::to_string(i) + "]";
+    const YAML::Node row = n[i];
+    if (!row.IsSequence()) Throw(row, row_path, &row, "expected a row (list of numbers)");
+    if (static_cast<long>(row.size()) != cols) Throw(row, row_path, &row, CountText(row.size(), "entries", cols));
+    v.emplace_back();
+    YAML::Node row_out(YAML::NodeType::Sequence);
+    row_out.SetStyle(YAML::EmitterStyle::Flow);
+    for (size_t j = 0; j < row.size(); ++j) {
+      v.back().push_back(Element(row[j], row_path + "[" + std::to_string(j) + "]", true));
+      row_out.push_back(FormatDouble(v.back().back()));
+    }
+    out.push_back(row_out);
+  }
+  return v;
+}
+
 std::vector<std::string> YamlMap::StringList(const std::string& key, size_t min_count) {
   MarkRead(key);
   const YAML::Node n = Get(key);
@@ -314,24 +458,41 @@ std::vector<std::string> YamlMap::StringList(const std::string& key, size_t min_
   return v;
 }
 
+std::vector<std::string> YamlMap::StringOrList(const std::string& key) {
+  if (!Has(key)) FailMissing(key, "a string or a list of strings");
+  if (IsScalar(key)) {
+    const std::string v = String(key, "");
+    return {v};
+  }
+  if (!IsList(key)) {
+    MarkRead(key);
+    Fail(key, "expected a string or a list of strings");
+  }
+  return StringList(key, 1);
+}
+
 YamlMap YamlMap::Map(const std::string& key) {
   MarkRead(key);
   YAML::Node n = Get(key);
   YAML::Node out(YAML::NodeType::Map);
   out_[key] = out;
   if (!n.IsDefined() || n.IsNull())
-    return YamlMap(YAML::Node(YAML::NodeType::Map), out, file_, dir_, KeyPath(key), overrides_);
-  if (n.IsScalar()) {
+    return YamlMap(YAML::Node(YAML::NodeType::Map), out, file_, dir_, KeyPath(key), overrides_, includes_);
+  if (n.IsScalar() && includes_) {
     // an include: the value names a YAML file relative to this one
     const std::string inc = JoinPath(dir_, n.Scalar());
     std::ifstream probe(inc);
     if (!probe) Fail(key, "expected a mapping or the name of a YAML file; cannot open '" + inc + "'");
     YAML::Node root = ParseFile(inc);
-    if (!root.IsMap()) throw InputError(inc + ":1:1: " + KeyPath(key) + ": the included file must be a YAML mapping");
+    if (!root.IsMap())
+      throw InputError(inc + ":1:1: " + KeyPath(key) + ": the included file must be a YAML mapping",
+                       {inc, 1, 1, KeyPath(key)});
     return YamlMap(root, out, inc, DirOf(inc), KeyPath(key), overrides_);
   }
-  if (!n.IsMap()) Fail(key, "expected a mapping (key: value lines) or the name of a YAML file");
-  return YamlMap(n, out, file_, dir_, KeyPath(key), overrides_);
+  if (!n.IsMap())
+    Fail(key, includes_ ? "expected a mapping (key: value lines) or the name of a YAML file"
+                        : "expected a mapping (key: value lines)");
+  return YamlMap(n, out, file_, dir_, KeyPath(key), overrides_, includes_);
 }
 
 YamlMap YamlMap::MapOrFile(const std::string& key, const std::string& default_file) {
@@ -342,7 +503,9 @@ YamlMap YamlMap::MapOrFile(const std::string& key, const std::string& default_fi
   std::ifstream probe(default_file);
   if (!probe) FailHere("'" + key + "' comes from '" + default_file + "', which cannot be opened");
   YAML::Node root = ParseFile(default_file);
-  if (!root.IsMap()) throw InputError(default_file + ":1:1: " + KeyPath(key) + ": the file must be a YAML mapping");
+  if (!root.IsMap())
+    throw InputError(default_file + ":1:1: " + KeyPath(key) + ": the file must be a YAML mapping",
+                     {default_file, 1, 1, KeyPath(key)});
   return YamlMap(root, out, default_file, DirOf(default_file), KeyPath(key), overrides_);
 }
 
@@ -359,10 +522,10 @@ std::vector<YamlMap> YamlMap::MapList(const std::string& key) {
   for (size_t i = 0; i < n.size(); ++i) {
     YAML::Node e = n[i];
     const std::string p = KeyPath(key) + "[" + std::to_string(i) + "]";
-    if (!e.IsMap()) throw InputError(Where(e) + ": " + p + ": expected a mapping (key: value lines)");
+    if (!e.IsMap()) Throw(e, p, nullptr, "expected a mapping (key: value lines)");
     YAML::Node eo(YAML::NodeType::Map);
     out.push_back(eo);
-    list.push_back(YamlMap(e, out[i], file_, dir_, p, overrides_));
+    list.push_back(YamlMap(e, out[i], file_, dir_, p, overrides_, includes_));
   }
   return list;
 }
@@ -405,10 +568,9 @@ void YamlMap::Finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
     const std::string k = kv.first.Scalar();
-    if (!read_->count(k)) {
-      throw InputError(Where(kv.first) + ": " + KeyPath(k) + ": unknown key" + (path_.empty() ? "" : " in " + path_) +
-                       " (check its spelling and indentation)");
-    }
+    if (!read_->count(k))
+      Throw(kv.first, KeyPath(k), nullptr,
+            "unknown key" + (path_.empty() ? "" : " in " + path_) + " (check its spelling and indentation)");
   }
 }
 
