@@ -1,16 +1,12 @@
 #include "fdi/io/model_io.h"
 
-#include <charconv>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <set>
-#include <sstream>
-#include <system_error>
+#include <limits>
 
 #include <yaml-cpp/yaml.h>
 
-#include "common/strict_yaml.h"
+#include "common/file.h"
+#include "common/yaml.h"
 #include "fdi/errors.h"
 
 namespace helisim::fdi {
@@ -96,154 +92,151 @@ void EmitModel(YAML::Emitter& out, const StateSpaceModel& m) {
   out << YAML::EndMap;
 }
 
-void WriteText(const std::string& text, const std::string& path) { common::WriteWholeFile<ModelFileError>(text, path); }
-
-std::string ReadText(const std::string& path) { return common::ReadWholeFile<ModelFileError>(path, "model file"); }
-
-// ---------- reading ----------
-
-// The shared strict reader plus the model file's vectors, matrices and models.
-class Reader : public common::StrictYamlReader<ModelFileError> {
- public:
-  using common::StrictYamlReader<ModelFileError>::StrictYamlReader;
-
-  Eigen::VectorXd Vector(const YAML::Node& n, const std::string& path, Eigen::Index expected) const {
-    if (!n.IsSequence()) Fail(n, path, "expected a list of numbers");
-    if (expected >= 0 && static_cast<Eigen::Index>(n.size()) != expected)
-      Fail(n, path, std::to_string(n.size()) + " entries, expected " + std::to_string(expected));
-    Eigen::VectorXd v(static_cast<Eigen::Index>(n.size()));
-    for (std::size_t i = 0; i < n.size(); ++i)
-      v(static_cast<Eigen::Index>(i)) = Double(n[i], path + "[" + std::to_string(i) + "]");
-    return v;
+void WriteText(const std::string& text, const std::string& path) {
+  try {
+    common::WriteFileAtomic(path, text);
+  } catch (const common::OutputError& e) {
+    throw ModelFileError(e.what());
   }
+}
 
-  Eigen::MatrixXd Matrix(const YAML::Node& n, const std::string& path, Eigen::Index rows, Eigen::Index cols) const {
-    if (!n.IsSequence()) Fail(n, path, "expected a list of rows");
-    if (static_cast<Eigen::Index>(n.size()) != rows)
-      Fail(n, path, std::to_string(n.size()) + " rows, expected " + std::to_string(rows));
-    Eigen::MatrixXd M(rows, cols);
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      const std::string rp = path + "[" + std::to_string(i) + "]";
-      const YAML::Node row = n[static_cast<std::size_t>(i)];
-      if (!row.IsSequence()) Fail(row, rp, "expected a row (list of numbers)");
-      if (static_cast<Eigen::Index>(row.size()) != cols)
-        Fail(row, rp, std::to_string(row.size()) + " entries, expected " + std::to_string(cols));
-      for (Eigen::Index j = 0; j < cols; ++j)
-        M(i, j) = Double(row[static_cast<std::size_t>(j)], rp + "[" + std::to_string(j) + "]");
-    }
-    return M;
+std::string ReadText(const std::string& path) {
+  return common::RethrowAs<ModelFileError>([&] { return common::ReadWholeFile(path, "model file"); });
+}
+
+// ---------- reading (through common/yaml.h's strict reader) ----------
+
+Eigen::VectorXd Vector(common::YamlMap& m, const char* key, Eigen::Index expected) {
+  const std::vector<double> v = m.AnyNumbers(key, expected);
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+Eigen::MatrixXd Matrix(common::YamlMap& m, const char* key, Eigen::Index rows, Eigen::Index cols,
+                       bool allow_empty = false) {
+  const std::vector<std::vector<double>> r = m.AnyNumberRows(key, rows, cols, allow_empty);
+  Eigen::MatrixXd M(static_cast<Eigen::Index>(r.size()), r.empty() ? 0 : cols);
+  for (std::size_t i = 0; i < r.size(); ++i)
+    for (Eigen::Index j = 0; j < cols; ++j) M(static_cast<Eigen::Index>(i), j) = r[i][static_cast<std::size_t>(j)];
+  return M;
+}
+
+int Int(common::YamlMap& m, const char* key, long min) {
+  return static_cast<int>(m.RequiredInteger(key, min, std::numeric_limits<int>::max()));
+}
+
+StateSpaceModel Model(common::YamlMap& node) {
+  node.CheckKeys({"format_version",
+                  "dt",
+                  "inputs",
+                  "outputs",
+                  "order",
+                  "markov_parameters",
+                  "A",
+                  "B",
+                  "C",
+                  "D",
+                  "K",
+                  "observer",
+                  "input_offset",
+                  "output_offset",
+                  "input_scale",
+                  "output_scale",
+                  "output_max_deviation",
+                  "hankel_singular_values",
+                  "fit",
+                  "source"},
+                 {"method", "innovation_covariance"});
+  StateSpaceModel m;
+  m.format_version = Int(node, "format_version", std::numeric_limits<int>::min());
+  if (m.format_version != kModelFormatVersion)
+    node.Fail("format_version", "version " + std::to_string(m.format_version) + " not supported (expected " +
+                                    std::to_string(kModelFormatVersion) + ")");
+  m.dt = node.AnyNumber("dt");
+  if (!(m.dt > 0.0) || !std::isfinite(m.dt)) node.Fail("dt", "must be > 0");
+  m.inputs = node.StringList("inputs", 1);
+  m.outputs = node.StringList("outputs", 1);
+  m.order = Int(node, "order", 1);
+  m.markov_parameters = Int(node, "markov_parameters", 1);
+  const Eigen::Index n = m.order;
+  const Eigen::Index ni = static_cast<Eigen::Index>(m.inputs.size());
+  const Eigen::Index no = static_cast<Eigen::Index>(m.outputs.size());
+  m.A = Matrix(node, "A", n, n);
+  m.B = Matrix(node, "B", n, ni);
+  m.C = Matrix(node, "C", no, n);
+  m.D = Matrix(node, "D", no, ni);
+  m.K = Matrix(node, "K", n, no);
+  m.observer = node.RequiredString("observer");
+  if (m.observer != kObserverEquation)
+    node.Fail("observer", std::string("unsupported observer convention; expected \"") + kObserverEquation + "\"");
+  m.input_offset = Vector(node, "input_offset", ni);
+  m.output_offset = Vector(node, "output_offset", no);
+  m.input_scale = Vector(node, "input_scale", ni);
+  m.output_scale = Vector(node, "output_scale", no);
+  m.output_max_deviation = Vector(node, "output_max_deviation", no);
+  m.hankel_singular_values = Vector(node, "hankel_singular_values", -1);
+  if (node.Has("method")) {
+    m.method = node.String("method", m.method);
+    // kalman_error_<percent>: the Kalman baseline with its parameters off by that much
+    const bool kalman_error = m.method.rfind("kalman_error_", 0) == 0 && m.method.size() > 13 &&
+                              m.method.find_first_not_of("0123456789", 13) == std::string::npos;
+    if (m.method != "okid" && m.method != "arx" && m.method != "kalman" && !kalman_error)
+      node.Fail("method", "'" + m.method + "' is not one of okid, arx, kalman, kalman_error_<percent>");
   }
-
-  StateSpaceModel Model(const YAML::Node& node, const std::string& path) const {
-    CheckKeys(node, path,
-              {"format_version",
-               "dt",
-               "inputs",
-               "outputs",
-               "order",
-               "markov_parameters",
-               "A",
-               "B",
-               "C",
-               "D",
-               "K",
-               "observer",
-               "input_offset",
-               "output_offset",
-               "input_scale",
-               "output_scale",
-               "output_max_deviation",
-               "hankel_singular_values",
-               "fit",
-               "source"},
-              {"method", "innovation_covariance"});
-    StateSpaceModel m;
-    auto at = [&](const char* k) { return Join(path, k); };
-    m.format_version = Int(node["format_version"], at("format_version"));
-    if (m.format_version != kModelFormatVersion)
-      Fail(node["format_version"], at("format_version"),
-           "version " + std::to_string(m.format_version) + " not supported (expected " +
-               std::to_string(kModelFormatVersion) + ")");
-    m.dt = Double(node["dt"], at("dt"));
-    if (!(m.dt > 0.0) || !std::isfinite(m.dt)) Fail(node["dt"], at("dt"), "must be > 0");
-    m.inputs = Names(node["inputs"], at("inputs"));
-    m.outputs = Names(node["outputs"], at("outputs"));
-    if (m.inputs.empty()) Fail(node["inputs"], at("inputs"), "needs at least one input");
-    if (m.outputs.empty()) Fail(node["outputs"], at("outputs"), "needs at least one output");
-    m.order = Int(node["order"], at("order"));
-    if (m.order < 1) Fail(node["order"], at("order"), "must be >= 1");
-    m.markov_parameters = Int(node["markov_parameters"], at("markov_parameters"));
-    if (m.markov_parameters < 1) Fail(node["markov_parameters"], at("markov_parameters"), "must be >= 1");
-    const Eigen::Index n = m.order;
-    const Eigen::Index ni = static_cast<Eigen::Index>(m.inputs.size());
-    const Eigen::Index no = static_cast<Eigen::Index>(m.outputs.size());
-    m.A = Matrix(node["A"], at("A"), n, n);
-    m.B = Matrix(node["B"], at("B"), n, ni);
-    m.C = Matrix(node["C"], at("C"), no, n);
-    m.D = Matrix(node["D"], at("D"), no, ni);
-    m.K = Matrix(node["K"], at("K"), n, no);
-    m.observer = String(node["observer"], at("observer"));
-    if (m.observer != kObserverEquation)
-      Fail(node["observer"], at("observer"),
-           std::string("unsupported observer convention; expected \"") + kObserverEquation + "\"");
-    m.input_offset = Vector(node["input_offset"], at("input_offset"), ni);
-    m.output_offset = Vector(node["output_offset"], at("output_offset"), no);
-    m.input_scale = Vector(node["input_scale"], at("input_scale"), ni);
-    m.output_scale = Vector(node["output_scale"], at("output_scale"), no);
-    m.output_max_deviation = Vector(node["output_max_deviation"], at("output_max_deviation"), no);
-    m.hankel_singular_values = Vector(node["hankel_singular_values"], at("hankel_singular_values"), -1);
-    if (node["method"]) {
-      m.method = String(node["method"], at("method"));
-      // kalman_error_<percent>: the Kalman baseline with its parameters off by that much
-      const bool kalman_error = m.method.rfind("kalman_error_", 0) == 0 && m.method.size() > 13 &&
-                                m.method.find_first_not_of("0123456789", 13) == std::string::npos;
-      if (m.method != "okid" && m.method != "arx" && m.method != "kalman" && !kalman_error)
-        Fail(node["method"], at("method"),
-             "'" + m.method + "' is not one of okid, arx, kalman, kalman_error_<percent>");
-    }
-    if (node["innovation_covariance"]) {
-      const YAML::Node ic = node["innovation_covariance"];
-      if (!ic.IsSequence()) Fail(ic, at("innovation_covariance"), "expected a list of rows");
-      if (ic.size() != 0) {
-        m.innovation_covariance = Matrix(ic, at("innovation_covariance"), no, no);
-        for (Eigen::Index i = 0; i < no; ++i)
-          if (!(m.innovation_covariance(i, i) >= 0.0) || !std::isfinite(m.innovation_covariance(i, i)))
-            Fail(ic, at("innovation_covariance"), "diagonal entries must be finite and >= 0");
-        if (!m.innovation_covariance.allFinite()) Fail(ic, at("innovation_covariance"), "entries must be finite");
-      }
-    }
-    const YAML::Node fit = node["fit"];
-    if (!fit.IsSequence()) Fail(fit, at("fit"), "expected a list");
-    if (fit.size() != 0 && static_cast<Eigen::Index>(fit.size()) != no)
-      Fail(fit, at("fit"),
-           std::to_string(fit.size()) + " entries, expected one per output (" + std::to_string(no) + ")");
-    for (std::size_t i = 0; i < fit.size(); ++i) {
-      const std::string fp = at("fit") + "[" + std::to_string(i) + "]";
-      CheckKeys(fit[i], fp, {"output", "one_step_vaf", "k10_vaf", "k50_vaf"});
-      if (String(fit[i]["output"], fp + ".output") != m.outputs[i])
-        Fail(fit[i]["output"], fp + ".output", "expected '" + m.outputs[i] + "' (same order as outputs)");
-      m.fit.push_back({Double(fit[i]["one_step_vaf"], fp + ".one_step_vaf"), Double(fit[i]["k10_vaf"], fp + ".k10_vaf"),
-                       Double(fit[i]["k50_vaf"], fp + ".k50_vaf")});
-    }
-    const YAML::Node src = node["source"];
-    if (!src.IsSequence()) Fail(src, at("source"), "expected a list");
-    for (std::size_t i = 0; i < src.size(); ++i) {
-      const std::string sp = at("source") + "[" + std::to_string(i) + "]";
-      CheckKeys(src[i], sp, {"file", "from", "to"});
-      m.source.push_back({String(src[i]["file"], sp + ".file"), Double(src[i]["from"], sp + ".from"),
-                          Double(src[i]["to"], sp + ".to")});
-    }
-    try {
-      ValidateModel(m);
-    } catch (const ModelError& e) {
-      Fail(node, path, e.what());
-    }
-    return m;
+  if (node.Has("innovation_covariance")) {
+    m.innovation_covariance = Matrix(node, "innovation_covariance", no, no, true);
+    for (Eigen::Index i = 0; i < m.innovation_covariance.rows(); ++i)
+      if (!(m.innovation_covariance(i, i) >= 0.0) || !std::isfinite(m.innovation_covariance(i, i)))
+        node.Fail("innovation_covariance", "diagonal entries must be finite and >= 0");
+    if (!m.innovation_covariance.allFinite()) node.Fail("innovation_covariance", "entries must be finite");
   }
-};
+  if (!node.IsList("fit")) node.Fail("fit", "expected a list");
+  std::vector<common::YamlMap> fit = node.MapList("fit");
+  if (!fit.empty() && static_cast<Eigen::Index>(fit.size()) != no)
+    node.Fail("fit", std::to_string(fit.size()) + " entries, expected one per output (" + std::to_string(no) + ")");
+  for (std::size_t i = 0; i < fit.size(); ++i) {
+    common::YamlMap& f = fit[i];
+    f.CheckKeys({"output", "one_step_vaf", "k10_vaf", "k50_vaf"});
+    if (f.RequiredString("output") != m.outputs[i])
+      f.Fail("output", "expected '" + m.outputs[i] + "' (same order as outputs)");
+    OutputFit s;
+    s.one_step_vaf = f.AnyNumber("one_step_vaf");
+    s.k10_vaf = f.AnyNumber("k10_vaf");
+    s.k50_vaf = f.AnyNumber("k50_vaf");
+    m.fit.push_back(s);
+  }
+  if (!node.IsList("source")) node.Fail("source", "expected a list");
+  for (common::YamlMap& src : node.MapList("source")) {
+    src.CheckKeys({"file", "from", "to"});
+    SourceRange d;
+    d.file = src.RequiredString("file");
+    d.from_s = src.AnyNumber("from");
+    d.to_s = src.AnyNumber("to");
+    m.source.push_back(d);
+  }
+  try {
+    ValidateModel(m);
+  } catch (const ModelError& e) {
+    node.FailHere(e.what());
+  }
+  return m;
+}
 
-YAML::Node Parse(const std::string& text, const std::string& origin) {
-  return common::ParseStrictYaml<ModelFileError>(text, origin);
+StateSpaceModel ModelOf(common::YamlMap& root) {
+  if (root.Has("models")) root.FailHere("this is a bank file (key 'models'), expected a single model");
+  return Model(root);
+}
+
+Bank BankOf(common::YamlMap& root) {
+  root.CheckKeys({"format_version", "models"});
+  Bank b;
+  b.format_version = Int(root, "format_version", std::numeric_limits<int>::min());
+  if (b.format_version != kModelFormatVersion)
+    root.Fail("format_version", "version " + std::to_string(b.format_version) + " not supported");
+  if (!root.IsList("models")) root.Fail("models", "expected a non-empty list of models");
+  std::vector<common::YamlMap> models = root.MapList("models");
+  if (models.empty()) root.Fail("models", "expected a non-empty list of models");
+  for (common::YamlMap& m : models) b.models.push_back(Model(m));
+  return b;
 }
 
 }  // namespace
@@ -267,25 +260,17 @@ std::string BankToYaml(const Bank& bank) {
 }
 
 StateSpaceModel ModelFromYaml(const std::string& text, const std::string& origin) {
-  const YAML::Node root = Parse(text, origin);
-  Reader r(origin);
-  if (root.IsMap() && root["models"]) r.Fail(root, "", "this is a bank file (key 'models'), expected a single model");
-  return r.Model(root, "");
+  return common::RethrowAs<ModelFileError>([&] {
+    common::YamlMap root = common::YamlMap::LoadDocument(text, origin);
+    return ModelOf(root);
+  });
 }
 
 Bank BankFromYaml(const std::string& text, const std::string& origin) {
-  const YAML::Node root = Parse(text, origin);
-  Reader r(origin);
-  r.CheckKeys(root, "", {"format_version", "models"});
-  Bank b;
-  b.format_version = r.Int(root["format_version"], "format_version");
-  if (b.format_version != kModelFormatVersion)
-    r.Fail(root["format_version"], "format_version", "version " + std::to_string(b.format_version) + " not supported");
-  const YAML::Node models = root["models"];
-  if (!models.IsSequence() || models.size() == 0) r.Fail(models, "models", "expected a non-empty list of models");
-  for (std::size_t i = 0; i < models.size(); ++i)
-    b.models.push_back(r.Model(models[i], "models[" + std::to_string(i) + "]"));
-  return b;
+  return common::RethrowAs<ModelFileError>([&] {
+    common::YamlMap root = common::YamlMap::LoadDocument(text, origin);
+    return BankOf(root);
+  });
 }
 
 void WriteModelFile(const StateSpaceModel& model, const std::string& path) { WriteText(ModelToYaml(model), path); }
@@ -295,11 +280,13 @@ Bank ReadBankFile(const std::string& path) { return BankFromYaml(ReadText(path),
 
 Bank ReadModelOrBankFile(const std::string& path) {
   const std::string text = ReadText(path);
-  const YAML::Node root = Parse(text, path);
-  if (root.IsMap() && root["models"]) return BankFromYaml(text, path);
-  Bank b;
-  b.models.push_back(ModelFromYaml(text, path));
-  return b;
+  return common::RethrowAs<ModelFileError>([&] {
+    common::YamlMap root = common::YamlMap::LoadDocument(text, path);  // parsed once, whichever kind
+    if (root.Has("models")) return BankOf(root);
+    Bank b;
+    b.models.push_back(ModelOf(root));
+    return b;
+  });
 }
 
 }  // namespace helisim::fdi

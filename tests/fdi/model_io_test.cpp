@@ -88,21 +88,21 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
 
 TEST(ModelIo, StrictReadingNamesKeyAndLine) {
   const std::string text = ModelToYaml(SmallModel());
-  ExpectError(text + "extra_key: 1\n", "'extra_key': unknown key");
-  ExpectError(Replace(text, "markov_parameters: 8\n", ""), "'markov_parameters': missing required key");
-  ExpectError(Replace(text, "order: 6", "order: six"), "'order': 'six' is not an integer");
-  ExpectError(Replace(text, "dt: 0.02", "dt: -1"), "'dt': must be > 0");
-  ExpectError(Replace(text, "order: 6", "order: 5"), "'A': 6 rows, expected 5");
+  ExpectError(text + "extra_key: 1\n", "extra_key: unknown key");
+  ExpectError(Replace(text, "markov_parameters: 8\n", ""), "(top level): missing required key 'markov_parameters'");
+  ExpectError(Replace(text, "order: 6", "order: six"), "order = 'six': expected an integer");
+  ExpectError(Replace(text, "dt: 0.02", "dt: -1"), "dt = '-1': must be > 0");
+  ExpectError(Replace(text, "order: 6", "order: 5"), "A = a list: 6 rows, expected 5");
   ExpectError(Replace(text, "format_version: 1", "format_version: 2"), "not supported");
   ExpectError(Replace(text, "K (y[k]", "G (y[k]"), "unsupported observer convention");
-  ExpectError(Replace(text, "input_scale: [", "input_scale: [0, "), "'input_scale': 4 entries, expected 3");
+  ExpectError(Replace(text, "input_scale: [", "input_scale: [0, "), "input_scale = a list: 4 entries, expected 3");
   ExpectError("A: [1, 2\n", "YAML syntax error");
   // a bad matrix entry names its row and column
   const auto a = text.find("A:\n  - [");
   ASSERT_NE(a, std::string::npos);
   std::string bad = text;
   bad.insert(a + 8, "x");
-  ExpectError(bad, "'A[0][0]': 'x");
+  ExpectError(bad, "A[0][0] = 'x");
   EXPECT_THROW(ReadModelFile("/nonexistent/model.yaml"), ModelFileError);
   EXPECT_THROW(BankFromYaml("format_version: 1\nmodels: []\n", "b.yaml"), ModelFileError);
 }

@@ -82,6 +82,8 @@ void ExpectError(const std::string& from, const std::string& to, const std::stri
     const std::string msg = e.what();
     EXPECT_TRUE(std::regex_search(msg, std::regex("^thr\\.yaml:[0-9]+:[0-9]+: "))) << msg;
     EXPECT_NE(msg.find(key), std::string::npos) << msg;
+    EXPECT_EQ(e.location().file, "thr.yaml") << msg;
+    EXPECT_GT(e.location().line, 0) << msg;
   }
 }
 
@@ -97,14 +99,14 @@ TEST(ThresholdIo, BadInputsAreLocatedErrors) {
   ExpectError("cusum_drift: 0.75", "cusum_drift: -1", "detector.cusum_drift");
   ExpectError("glr_window: 40", "glr_window: 0", "detector.glr_window");
   ExpectError("glr_window: 40", "glr_window: 40, colour: red", "detector.colour");
-  ExpectError(", glr_window: 40", "", "detector.glr_window");  // missing
+  ExpectError(", glr_window: 40", "", "detector: missing required key 'glr_window'");
   ExpectError("false_alarms_per_hour: 0.5", "false_alarms_per_hour: 0", "false_alarms_per_hour");
   ExpectError("margin: 1.25", "margin: 0.5", "margin");
   ExpectError("margin: 1.25", "margin: lots", "margin");
   ExpectError("min_tail_events: 4", "min_tail_events: -4", "min_tail_events");
   ExpectError("hours: 2.5", "hours: -1", "hours");
   ExpectError("runs: 10", "runs: -1", "runs");
-  ExpectError("runs: 10\n", "", "runs");  // missing
+  ExpectError("runs: 10\n", "", "(top level): missing required key 'runs'");
   ExpectError("threshold: 31.25", "threshold: -3", "channels[0].threshold");
   ExpectError("threshold: 31.25", "threshold: .nan", "channels[0].threshold");
   ExpectError("method: empirical", "method: guess", "channels[0].method");
@@ -113,7 +115,7 @@ TEST(ThresholdIo, BadInputsAreLocatedErrors) {
   ExpectError("crossings_at_threshold: 1", "crossings_at_threshold: -1", "channels[0].crossings_at_threshold");
   ExpectError("crossings_at_threshold: 1", "crossings_at_threshold: 1, colour: 1", "channels[0].colour");
   ExpectError("expected_per_hour: 0.4", "expected_per_hour: x", "channels[0].expected_per_hour");
-  ExpectError("level: 25, ", "", "channels[0].level");  // missing
+  ExpectError("level: 25, ", "", "channels[0]: missing required key 'level'");
   ExpectError("\"acc \\\"z\\\"\"", "\"gyro_x\"", "appears twice");
   ExpectError("channels:", "channels: []\nold:", "old");
   EXPECT_THROW(ThresholdsFromYaml("format_version: 1\nchannels: [", "thr.yaml"), ThresholdFileError);  // syntax
@@ -211,7 +213,8 @@ TEST(ModelIoNewKeys, RoundTripAndOldFiles) {
     FAIL();
   } catch (const ModelFileError& e) {
     EXPECT_TRUE(
-        std::regex_search(std::string(e.what()), std::regex("^m\\.yaml:[0-9]+:[0-9]+: 'innovation_covariance'")))
+        std::regex_search(std::string(e.what()),
+                          std::regex("^m\\.yaml:[0-9]+:[0-9]+: innovation_covariance = a list: 3 rows, expected 2")))
         << e.what();
   }
   bad = text;
