@@ -16,9 +16,10 @@
 #include <set>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
-
-#include "common/strict_yaml.h"
+#include "common/csv.h"
+#include "common/file.h"
+#include "common/format.h"
+#include "common/yaml.h"
 
 namespace helisim::logs {
 namespace {
@@ -29,101 +30,155 @@ using ulog::ULogContents;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// ---------- map parsing ----------
+// ---------- map parsing (through common/yaml.h's strict reader) ----------
 
-std::string Where(const YAML::Node& n, const std::string& origin, const std::string& key) {
-  return origin + ":" + std::to_string(n.Mark().line + 1) + ": " + key;
+// A finite number (maps have no use for .inf or .nan).
+double Num(common::YamlMap& m, const char* key, double def) {
+  return m.Number(key, def, std::numeric_limits<double>::lowest(), std::numeric_limits<double>::max());
+}
+double RequiredNum(common::YamlMap& m, const char* key) {
+  return m.RequiredNumber(key, std::numeric_limits<double>::lowest(), std::numeric_limits<double>::max());
 }
 
-std::string Str(const YAML::Node& n, const std::string& origin, const std::string& key) {
-  if (!n || !n.IsScalar()) throw LogMapError(Where(n, origin, key) + ": expected a string");
-  return n.as<std::string>();
-}
-
-double Num(const YAML::Node& n, const std::string& origin, const std::string& key) {
-  if (!n.IsScalar()) throw LogMapError(Where(n, origin, key) + ": expected a number");
-  try {
-    return n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw LogMapError(Where(n, origin, key) + ": '" + n.as<std::string>() + "' is not a number");
-  }
-}
-
-std::vector<std::string> StrList(const YAML::Node& n, const std::string& origin, const std::string& key) {
-  std::vector<std::string> v;
-  if (n.IsScalar()) {
-    v.push_back(n.as<std::string>());
-  } else if (n.IsSequence()) {
-    for (const auto& e : n) v.push_back(Str(e, origin, key));
-  } else {
-    throw LogMapError(Where(n, origin, key) + ": expected a string or a list of strings");
-  }
-  if (v.empty()) throw LogMapError(Where(n, origin, key) + ": empty list");
-  return v;
-}
-
-std::array<std::string, 3> Str3(const YAML::Node& n, const std::string& origin, const std::string& key) {
-  const auto v = StrList(n, origin, key);
-  if (v.size() != 3) throw LogMapError(Where(n, origin, key) + ": expected 3 names");
+std::array<std::string, 3> Str3(common::YamlMap& m, const char* key) {
+  const auto v = m.StringOrList(key);
+  if (v.size() != 3) m.Fail(key, "expected 3 names");
   return {v[0], v[1], v[2]};
 }
 
-// The same, for the required key `k` of the mapping `parent`: a missing key is named at the line
-// of the mapping that lacks it.
-YAML::Node Need(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
-  const YAML::Node n = parent[k];
-  if (!n) throw LogMapError(Where(parent, origin, key) + ": missing (required)");
-  return n;
-}
-std::string Str(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
-  return Str(Need(parent, k, origin, key), origin, key);
-}
-double Num(const YAML::Node& parent, const char* k, const std::string& origin, const std::string& key) {
-  return Num(Need(parent, k, origin, key), origin, key);
-}
-std::vector<std::string> StrList(const YAML::Node& parent, const char* k, const std::string& origin,
-                                 const std::string& key) {
-  return StrList(Need(parent, k, origin, key), origin, key);
-}
-std::array<std::string, 3> Str3(const YAML::Node& parent, const char* k, const std::string& origin,
-                                const std::string& key) {
-  return Str3(Need(parent, k, origin, key), origin, key);
-}
-
-void CheckKeys(const YAML::Node& n, const std::string& origin, const std::string& what,
-               std::initializer_list<const char*> keys) {
-  if (!n.IsMap()) throw LogMapError(Where(n, origin, what) + ": expected a mapping");
-  for (const auto& kv : n) {
-    const std::string k = kv.first.as<std::string>();
-    if (std::none_of(keys.begin(), keys.end(), [&](const char* a) { return k == a; })) {
-      std::string allowed;
-      for (const char* a : keys) allowed += std::string(allowed.empty() ? "" : ", ") + a;
-      throw LogMapError(Where(kv.first, origin, what + "." + k) + ": unknown key (allowed: " + allowed + ")");
-    }
-  }
-}
-
-double Scale(const YAML::Node& n, const std::string& origin, const std::string& key) {
-  double s = n["scale"] ? Num(n, "scale", origin, key + ".scale") : 1.0;
-  if (n["sign"]) {
-    const double sg = Num(n, "sign", origin, key + ".sign");
-    if (sg != 1.0 && sg != -1.0) throw LogMapError(Where(n["sign"], origin, key + ".sign") + ": must be 1 or -1");
+// scale (default 1) times sign (1 or -1, default 1)
+double Scale(common::YamlMap& m) {
+  double s = Num(m, "scale", 1.0);
+  if (m.Has("sign")) {
+    const double sg = Num(m, "sign", 1.0);
+    if (sg != 1.0 && sg != -1.0) m.Fail("sign", "must be 1 or -1");
     s *= sg;
   }
   return s;
 }
 
-MapState ParseState(const YAML::Node& n, const std::string& origin, const std::string& key) {
-  CheckKeys(n, origin, key, {"topic", "field", "equals", "not_equals", "scale", "sign", "margin_m", "ground"});
+MapState ParseState(common::YamlMap& m) {
+  m.CheckKeys({}, {"topic", "field", "equals", "not_equals", "scale", "sign", "margin_m", "ground"});
   MapState s;
-  s.topics = StrList(n, "topic", origin, key + ".topic");
-  s.field = Str(n, "field", origin, key + ".field");
-  if (n["equals"]) s.equals = Num(n, "equals", origin, key + ".equals");
-  if (n["not_equals"]) {
-    s.equals = Num(n, "not_equals", origin, key + ".not_equals");
+  s.topics = m.StringOrList("topic");
+  s.field = m.RequiredString("field");
+  if (m.Has("equals")) s.equals = Num(m, "equals", 0.0);
+  if (m.Has("not_equals")) {
+    s.equals = Num(m, "not_equals", 0.0);
     s.negate = true;
   }
   return s;
+}
+
+LogMap MapOf(common::YamlMap& root, const std::string& origin) {
+  root.CheckKeys(
+      {}, {"name", "description", "priority", "source", "requires", "rate_group", "groups", "labels", "airborne"});
+  LogMap m;
+  m.origin = origin;
+  m.name = root.RequiredString("name");
+  m.description = root.String("description", "");
+  m.priority =
+      static_cast<int>(root.Integer("priority", 0, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+  m.source = root.Choice("source", "ulog", {"ulog", "csv_folder"});
+  if (root.Has("requires")) m.requires_topics = root.StringOrList("requires");
+  m.rate_group = root.String("rate_group", "");
+  if (!root.IsList("groups") && root.Has("groups")) root.Fail("groups", "must be a non-empty list");
+  std::vector<common::YamlMap> groups = root.MapList("groups");
+  if (groups.empty()) root.Fail("groups", "must be a non-empty list");
+  std::set<std::string> names;
+  auto add_name = [&](const std::string& n, common::YamlMap& at, const char* key) {
+    if (!names.insert(n).second) at.Fail(key, "column '" + n + "' defined twice");
+  };
+  for (common::YamlMap& g : groups) {
+    g.CheckKeys({}, {"group", "topic", "instance", "flag", "optional", "channels", "vectors", "geodetic", "valid"});
+    MapGroup mg;
+    mg.group = g.RequiredString("group");
+    mg.topics = g.StringOrList("topic");
+    mg.instance = static_cast<int>(g.Integer("instance", 0, 0, 255));
+    mg.flag = g.Bool("flag", false);
+    mg.optional = g.Bool("optional", false);
+    if (mg.flag) add_name(mg.group + "_new", g, "flag");
+    for (common::YamlMap& c : g.MapList("channels")) {
+      c.CheckKeys({}, {"name", "field", "scale", "sign", "offset", "transform"});
+      MapChannel ch;
+      ch.name = c.RequiredString("name");
+      ch.field = c.RequiredString("field");
+      ch.scale = Scale(c);
+      ch.offset = Num(c, "offset", 0.0);
+      ch.transform = c.String("transform", "");
+      if (!ch.transform.empty() && ch.transform != "pressure_to_altitude")
+        c.Fail("transform", "unknown transform (known: pressure_to_altitude)");
+      add_name(ch.name, c, "name");
+      mg.channels.push_back(ch);
+    }
+    for (common::YamlMap& v : g.MapList("vectors")) {
+      v.CheckKeys({}, {"names", "fields", "scale", "sign", "frame"});
+      MapVector mv;
+      mv.names = Str3(v, "names");
+      mv.fields = Str3(v, "fields");
+      mv.scale = Scale(v);
+      const std::string fr = v.Choice("frame", "same", {"same", "flu_to_frd", "enu_to_ned"});
+      mv.frame = fr == "flu_to_frd" ? VectorFrame::kFluToFrd
+                                    : (fr == "enu_to_ned" ? VectorFrame::kEnuToNed : VectorFrame::kSame);
+      for (const auto& n : mv.names) add_name(n, v, "names");
+      mg.vectors.push_back(mv);
+    }
+    if (g.Has("geodetic")) {
+      common::YamlMap d = g.Map("geodetic");
+      d.CheckKeys({}, {"names", "lat", "lon", "alt", "deg_scale", "alt_scale"});
+      MapGeodetic gd;
+      if (d.Has("names")) gd.names = Str3(d, "names");
+      gd.lat = d.RequiredString("lat");
+      gd.lon = d.RequiredString("lon");
+      gd.alt = d.RequiredString("alt");
+      gd.deg_scale = Num(d, "deg_scale", gd.deg_scale);
+      gd.alt_scale = Num(d, "alt_scale", gd.alt_scale);
+      for (const auto& n : gd.names) add_name(n, d, "names");
+      mg.geodetic = gd;
+    }
+    if (g.Has("valid")) {
+      common::YamlMap va = g.Map("valid");
+      va.CheckKeys({}, {"field", "min"});
+      mg.valid_field = va.RequiredString("field");
+      mg.valid_min = RequiredNum(va, "min");
+    }
+    if (mg.channels.empty() && mg.vectors.empty() && !mg.geodetic)
+      g.FailHere("a group needs channels, vectors or geodetic");
+    m.groups.push_back(mg);
+  }
+  if (!m.rate_group.empty() &&
+      std::none_of(m.groups.begin(), m.groups.end(), [&](const MapGroup& g) { return g.group == m.rate_group; }))
+    root.Fail("rate_group", "no group named '" + m.rate_group + "'");
+  for (common::YamlMap& l : root.MapList("labels")) {
+    l.CheckKeys({}, {"name", "topic", "field", "equals"});
+    MapLabel ml;
+    ml.name = l.RequiredString("name");
+    ml.topics = l.StringOrList("topic");
+    ml.field = l.RequiredString("field");
+    ml.equals = Num(l, "equals", ml.equals);
+    add_name(ml.name, l, "name");
+    m.labels.push_back(ml);
+  }
+  if (root.Has("airborne")) {
+    common::YamlMap a = root.Map("airborne");
+    a.CheckKeys({}, {"airborne_when", "armed", "altitude"});
+    if (a.Has("airborne_when")) {
+      common::YamlMap w = a.Map("airborne_when");
+      m.airborne.airborne_when = ParseState(w);
+    }
+    if (a.Has("armed")) {
+      common::YamlMap w = a.Map("armed");
+      m.airborne.armed = ParseState(w);
+    }
+    if (a.Has("altitude")) {
+      common::YamlMap h = a.Map("altitude");
+      m.airborne.altitude = ParseState(h);
+      m.airborne.altitude_scale = Scale(h);
+      m.airborne.margin_m = Num(h, "margin_m", m.airborne.margin_m);
+      m.airborne.ground_is_zero = h.Choice("ground", "first", {"first", "zero"}) == "zero";
+    }
+  }
+  return m;
 }
 
 // ---------- small helpers ----------
@@ -278,21 +333,6 @@ Steps AirborneSteps(const ULogContents& log, const AirborneSpec& spec, std::stri
 
 // ---------- CSV folder ----------
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else if (c != '\r') {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 double ParseCell(const std::string& s) {
   if (s.empty()) return kNaN;
   const char* b = s.c_str();
@@ -303,165 +343,20 @@ double ParseCell(const std::string& s) {
   return *e == '\0' ? v : kNaN;
 }
 
-std::string ToChars(double v) {
-  if (std::isnan(v)) return "nan";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 }  // namespace
 
 // ---------- public: maps ----------
 
 LogMap ParseLogMap(const std::string& text, const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw LogMapError(origin + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
-  }
-  try {
-    CheckKeys(root, origin, "map",
-              {"name", "description", "priority", "source", "requires", "rate_group", "groups", "labels", "airborne"});
-    LogMap m;
-    m.origin = origin;
-    m.name = Str(root, "name", origin, "name");
-    if (root["description"]) m.description = Str(root, "description", origin, "description");
-    if (root["priority"]) m.priority = static_cast<int>(Num(root, "priority", origin, "priority"));
-    if (root["source"]) m.source = Str(root, "source", origin, "source");
-    if (m.source != "ulog" && m.source != "csv_folder")
-      throw LogMapError(Where(root["source"], origin, "source") + ": must be 'ulog' or 'csv_folder'");
-    if (root["requires"]) m.requires_topics = StrList(root, "requires", origin, "requires");
-    if (root["rate_group"]) m.rate_group = Str(root, "rate_group", origin, "rate_group");
-    const YAML::Node groups = root["groups"];
-    if (!groups || !groups.IsSequence() || groups.size() == 0)
-      throw LogMapError((groups ? Where(groups, origin, "groups") : Where(root, origin, "groups")) +
-                        ": must be a non-empty list");
-    std::set<std::string> names;
-    auto add_name = [&](const std::string& n, const YAML::Node& at, const std::string& key) {
-      if (!names.insert(n).second) throw LogMapError(Where(at, origin, key) + ": column '" + n + "' defined twice");
-    };
-    for (std::size_t gi = 0; gi < groups.size(); ++gi) {
-      const YAML::Node g = groups[gi];
-      const std::string gk = "groups[" + std::to_string(gi) + "]";
-      CheckKeys(g, origin, gk,
-                {"group", "topic", "instance", "flag", "optional", "channels", "vectors", "geodetic", "valid"});
-      MapGroup mg;
-      mg.group = Str(g, "group", origin, gk + ".group");
-      mg.topics = StrList(g, "topic", origin, gk + ".topic");
-      if (g["instance"]) mg.instance = static_cast<int>(Num(g, "instance", origin, gk + ".instance"));
-      if (g["flag"]) mg.flag = g["flag"].as<bool>();
-      if (g["optional"]) mg.optional = g["optional"].as<bool>();
-      if (mg.flag) add_name(mg.group + "_new", g, gk + ".flag");
-      if (g["channels"]) {
-        for (std::size_t ci = 0; ci < g["channels"].size(); ++ci) {
-          const YAML::Node c = g["channels"][ci];
-          const std::string ck = gk + ".channels[" + std::to_string(ci) + "]";
-          CheckKeys(c, origin, ck, {"name", "field", "scale", "sign", "offset", "transform"});
-          MapChannel ch;
-          ch.name = Str(c, "name", origin, ck + ".name");
-          ch.field = Str(c, "field", origin, ck + ".field");
-          ch.scale = Scale(c, origin, ck);
-          if (c["offset"]) ch.offset = Num(c, "offset", origin, ck + ".offset");
-          if (c["transform"]) ch.transform = Str(c, "transform", origin, ck + ".transform");
-          if (!ch.transform.empty() && ch.transform != "pressure_to_altitude")
-            throw LogMapError(Where(c["transform"], origin, ck + ".transform") +
-                              ": unknown transform (known: pressure_to_altitude)");
-          add_name(ch.name, c, ck + ".name");
-          mg.channels.push_back(ch);
-        }
-      }
-      if (g["vectors"]) {
-        for (std::size_t vi = 0; vi < g["vectors"].size(); ++vi) {
-          const YAML::Node v = g["vectors"][vi];
-          const std::string vk = gk + ".vectors[" + std::to_string(vi) + "]";
-          CheckKeys(v, origin, vk, {"names", "fields", "scale", "sign", "frame"});
-          MapVector mv;
-          mv.names = Str3(v, "names", origin, vk + ".names");
-          mv.fields = Str3(v, "fields", origin, vk + ".fields");
-          mv.scale = Scale(v, origin, vk);
-          const std::string fr = v["frame"] ? Str(v, "frame", origin, vk + ".frame") : "same";
-          if (fr == "same")
-            mv.frame = VectorFrame::kSame;
-          else if (fr == "flu_to_frd")
-            mv.frame = VectorFrame::kFluToFrd;
-          else if (fr == "enu_to_ned")
-            mv.frame = VectorFrame::kEnuToNed;
-          else
-            throw LogMapError(Where(v["frame"], origin, vk + ".frame") + ": '" + fr +
-                              "' (known: same, flu_to_frd, enu_to_ned)");
-          for (const auto& n : mv.names) add_name(n, v, vk + ".names");
-          mg.vectors.push_back(mv);
-        }
-      }
-      if (g["geodetic"]) {
-        const YAML::Node d = g["geodetic"];
-        const std::string dk = gk + ".geodetic";
-        CheckKeys(d, origin, dk, {"names", "lat", "lon", "alt", "deg_scale", "alt_scale"});
-        MapGeodetic gd;
-        if (d["names"]) gd.names = Str3(d, "names", origin, dk + ".names");
-        gd.lat = Str(d, "lat", origin, dk + ".lat");
-        gd.lon = Str(d, "lon", origin, dk + ".lon");
-        gd.alt = Str(d, "alt", origin, dk + ".alt");
-        if (d["deg_scale"]) gd.deg_scale = Num(d, "deg_scale", origin, dk + ".deg_scale");
-        if (d["alt_scale"]) gd.alt_scale = Num(d, "alt_scale", origin, dk + ".alt_scale");
-        for (const auto& n : gd.names) add_name(n, d, dk + ".names");
-        mg.geodetic = gd;
-      }
-      if (g["valid"]) {
-        CheckKeys(g["valid"], origin, gk + ".valid", {"field", "min"});
-        mg.valid_field = Str(g["valid"], "field", origin, gk + ".valid.field");
-        mg.valid_min = Num(g["valid"], "min", origin, gk + ".valid.min");
-      }
-      if (mg.channels.empty() && mg.vectors.empty() && !mg.geodetic)
-        throw LogMapError(Where(g, origin, gk) + ": a group needs channels, vectors or geodetic");
-      m.groups.push_back(mg);
-    }
-    if (!m.rate_group.empty() &&
-        std::none_of(m.groups.begin(), m.groups.end(), [&](const MapGroup& g) { return g.group == m.rate_group; }))
-      throw LogMapError(Where(root["rate_group"], origin, "rate_group") + ": no group named '" + m.rate_group + "'");
-    if (root["labels"]) {
-      for (std::size_t li = 0; li < root["labels"].size(); ++li) {
-        const YAML::Node l = root["labels"][li];
-        const std::string lk = "labels[" + std::to_string(li) + "]";
-        CheckKeys(l, origin, lk, {"name", "topic", "field", "equals"});
-        MapLabel ml;
-        ml.name = Str(l, "name", origin, lk + ".name");
-        ml.topics = StrList(l, "topic", origin, lk + ".topic");
-        ml.field = Str(l, "field", origin, lk + ".field");
-        if (l["equals"]) ml.equals = Num(l, "equals", origin, lk + ".equals");
-        add_name(ml.name, l, lk + ".name");
-        m.labels.push_back(ml);
-      }
-    }
-    if (root["airborne"]) {
-      const YAML::Node a = root["airborne"];
-      CheckKeys(a, origin, "airborne", {"airborne_when", "armed", "altitude"});
-      if (a["airborne_when"])
-        m.airborne.airborne_when = ParseState(a["airborne_when"], origin, "airborne.airborne_when");
-      if (a["armed"]) m.airborne.armed = ParseState(a["armed"], origin, "airborne.armed");
-      if (a["altitude"]) {
-        const YAML::Node h = a["altitude"];
-        m.airborne.altitude = ParseState(h, origin, "airborne.altitude");
-        m.airborne.altitude_scale = Scale(h, origin, "airborne.altitude");
-        if (h["margin_m"]) m.airborne.margin_m = Num(h, "margin_m", origin, "airborne.altitude.margin_m");
-        if (h["ground"]) {
-          const std::string gr = Str(h, "ground", origin, "airborne.altitude.ground");
-          if (gr != "first" && gr != "zero")
-            throw LogMapError(Where(h["ground"], origin, "airborne.altitude.ground") + ": must be 'first' or 'zero'");
-          m.airborne.ground_is_zero = gr == "zero";
-        }
-      }
-    }
-    return m;
-  } catch (const YAML::Exception& e) {
-    throw LogMapError(origin + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  return common::RethrowAs<LogMapError>([&] {
+    common::YamlMap root = common::YamlMap::LoadDocument(text, origin);
+    return MapOf(root, origin);
+  });
 }
 
 LogMap ReadLogMap(const std::string& path) {
-  return ParseLogMap(common::ReadWholeFile<LogMapError>(path, "map file"), path);
+  const std::string text = common::RethrowAs<LogMapError>([&] { return common::ReadWholeFile(path, "map file"); });
+  return ParseLogMap(text, path);
 }
 
 std::vector<LogMap> ReadLogMapDir(const std::string& dir) {
@@ -502,34 +397,41 @@ ULogContents ReadCsvFolder(const std::string& dir) {
   c.summary.origin = dir;
   std::uint64_t t0 = std::numeric_limits<std::uint64_t>::max();
   for (const auto& f : files) {
-    std::ifstream in(f);
+    std::ifstream in(f, std::ios::binary);
     if (!in) throw LogFormatError(f.string() + ": cannot open");
-    std::string line;
-    if (!std::getline(in, line)) {
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string body = text.str();
+    common::CsvReader reader(body);
+    // a record's bytes as a line reader counts them: with its '\r' before the '\n', if any
+    auto bytes = [&] {
+      const std::string_view raw = reader.raw();
+      const std::size_t end = static_cast<std::size_t>(raw.data() - body.data()) + raw.size();
+      return raw.size() + (end < body.size() && body[end] == '\r' ? 1 : 0);
+    };
+    std::vector<std::string> header;
+    if (!reader.Next(&header)) {
       c.summary.skipped.push_back({0, 0, f.filename().string() + ": empty file"});
       continue;
     }
-    const auto header = SplitCsv(line);
     if (header.empty() || header[0] != "%time") {
-      c.summary.skipped.push_back(
-          {1, line.size(), f.filename().string() + ":1: first column is not %time; file skipped"});
+      c.summary.skipped.push_back({1, bytes(), f.filename().string() + ":1: first column is not %time; file skipped"});
       continue;
     }
     TopicSeries ts;
     ts.topic = f.stem().string().substr(prefix.size());
     ts.fields.assign(header.begin() + 1, header.end());
-    std::uint64_t lineno = 1;
-    while (std::getline(in, line)) {
-      ++lineno;
-      if (line.empty() || line == "\r") continue;
-      const auto cells = SplitCsv(line);
+    std::vector<std::string> cells;
+    while (reader.Next(&cells)) {
+      if (reader.raw().empty()) continue;
+      const std::uint64_t lineno = static_cast<std::uint64_t>(reader.line());
       const char* tb = cells[0].c_str();
       char* te = nullptr;
       errno = 0;
       const long long ns = std::strtoll(tb, &te, 10);
       if (cells.size() != header.size() || te == tb || *te != '\0' || errno != 0 || ns < 0) {
         ulog::SkippedRegion r{
-            lineno, line.size(),
+            lineno, bytes(),
             f.filename().string() + ":" + std::to_string(lineno) +
                 (cells.size() != header.size()
                      ? ": " + std::to_string(cells.size()) + " fields, header has " + std::to_string(header.size())
@@ -634,7 +536,8 @@ std::vector<Segment> DetectAirborne(const ULogContents& log, const AirborneSpec&
 }
 
 double NiceRate(double r) {
-  if (!(r > 0) || !std::isfinite(r)) throw InputError("cannot derive a grid rate from a rate of " + ToChars(r) + " Hz");
+  if (!(r > 0) || !std::isfinite(r))
+    throw InputError("cannot derive a grid rate from a rate of " + common::FormatShortest(r) + " Hz");
   const double target = 1.05 * r;
   double best = 0;
   for (int e = -3; e <= 6; ++e)
@@ -757,8 +660,9 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
           const double s = std::sin(lat0), w = std::sqrt(1.0 - e2 * s * s);
           rn = a_e / w;
           rm = a_e * (1.0 - e2) / (w * w * w);
-          out.notes.push_back("group '" + g.group + "': NED origin at the first fix lat " + ToChars(lat0 / deg) +
-                              " deg, lon " + ToChars(lon0 / deg) + " deg, alt " + ToChars(h0) + " m");
+          out.notes.push_back("group '" + g.group + "': NED origin at the first fix lat " +
+                              common::FormatShortest(lat0 / deg) + " deg, lon " + common::FormatShortest(lon0 / deg) +
+                              " deg, alt " + common::FormatShortest(h0) + " m");
         }
         double dlon = lon - lon0;
         if (dlon > M_PI) dlon -= 2 * M_PI;
@@ -768,7 +672,7 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
     }
     if (ignored)
       out.notes.push_back("group '" + g.group + "': " + std::to_string(ignored) + " samples with " + g.valid_field +
-                          " < " + ToChars(g.valid_min) + " ignored");
+                          " < " + common::FormatShortest(g.valid_min) + " ignored");
     if (gg.t.empty()) {
       if (g.optional) {
         out.notes.push_back("group '" + g.group + "' left out: no valid sample");
@@ -796,8 +700,8 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
     const double mean =
         static_cast<double>(rg->t.size() - 1) / (static_cast<double>(rg->t.back() - rg->t.front()) * 1e-6);
     rate = NiceRate(mean);
-    out.notes.push_back("rate " + ToChars(rate) + " Hz from the mean rate " + ToChars(mean) + " Hz of group '" +
-                        rg->spec->group + "'");
+    out.notes.push_back("rate " + common::FormatShortest(rate) + " Hz from the mean rate " +
+                        common::FormatShortest(mean) + " Hz of group '" + rg->spec->group + "'");
   }
   out.rate_hz = rate;
   double t_first = 0, t_last = std::numeric_limits<double>::infinity();
@@ -810,7 +714,8 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
   if (opt.from_s && opt.to_s && *opt.from_s > *opt.to_s) throw OptionError("--from must not be after --to");
   if (!(t_last >= t_first))
     throw InputError(origin + ": no time at which every mapped group has data (groups overlap from t_log " +
-                     ToChars((t_first - start_us) * 1e-6) + " s to " + ToChars((t_last - start_us) * 1e-6) + " s)");
+                     common::FormatShortest((t_first - start_us) * 1e-6) + " s to " +
+                     common::FormatShortest((t_last - start_us) * 1e-6) + " s)");
   const double period_us = 1e6 / rate;
   const std::size_t n = static_cast<std::size_t>(std::floor((t_last - t_first) / period_us + 1e-9)) + 1;
   if (n > 200'000'000) throw OptionError("--rate gives " + std::to_string(n) + " rows; too many");
@@ -857,9 +762,10 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
     out.names.push_back(l.name);
     cols.emplace_back(n);
     for (std::size_t k = 0; k < n; ++k) cols.back()[k] = onset && static_cast<double>(*onset) <= tick(k) ? 1.0 : 0.0;
-    out.notes.push_back("label '" + l.name + "': " +
-                        (onset ? "onset at t_log " + ToChars((static_cast<double>(*onset) - start_us) * 1e-6) + " s"
-                               : std::string("never set")));
+    out.notes.push_back(
+        "label '" + l.name + "': " +
+        (onset ? "onset at t_log " + common::FormatShortest((static_cast<double>(*onset) - start_us) * 1e-6) + " s"
+               : std::string("never set")));
   }
   std::uint64_t end_us = 0;
   const Steps air = AirborneSteps(log, map.airborne, &out.airborne_method, &end_us);
@@ -878,21 +784,17 @@ ImportedLog Resample(const ULogContents& log, const LogMap& map, const ImportOpt
 
 void WriteImportCsv(const ImportedLog& log, std::ostream& os) {
   std::string line;
-  for (std::size_t j = 0; j < log.names.size(); ++j) line += (j ? "," : "") + log.names[j];
+  for (std::size_t j = 0; j < log.names.size(); ++j) {
+    if (j) line += ',';
+    common::AppendCsvField(&line, log.names[j]);
+  }
   os << line << "\n";
   const std::size_t n = log.rows();
-  char buf[64];
   for (std::size_t k = 0; k < n; ++k) {
     line.clear();
     for (std::size_t j = 0; j < log.columns.size(); ++j) {
       if (j) line += ',';
-      const double v = log.columns[j][k];
-      if (std::isnan(v)) {
-        line += "nan";
-        continue;
-      }
-      const auto r = std::to_chars(buf, buf + sizeof buf, v);
-      line.append(buf, r.ptr);
+      common::AppendShortest(&line, log.columns[j][k]);
     }
     line += '\n';
     os << line;

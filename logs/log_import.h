@@ -32,7 +32,7 @@
 
 namespace helisim::logs {
 
-/// A map file is malformed (file, key and line in the message).
+/// A map file is malformed (file:line:col and the key path in the message; read by common/yaml.h).
 struct LogMapError : InputError {
   using InputError::InputError;
 };

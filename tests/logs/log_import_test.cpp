@@ -218,15 +218,38 @@ TEST(LogMaps, ErrorsNameFileLineAndKey) {
   expect_error("name: [x\n", "YAML");
   // a missing required key is named at the line of the mapping that lacks it, never line 0
   expect_error("name: x\ngroups:\n  - group: a\n    channels: [{name: c, field: f}]\n",
-               "bad.yaml:3: groups[0].topic: missing");
+               "bad.yaml:3:5: groups[0]: missing required key 'topic'");
   expect_error(
       "name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: d, field: f}]}\n  - {group: b, topic: t,\n     "
       "channels: [{name: c}]}\n",
-      "bad.yaml:5: groups[1].channels[0].field: missing");
-  expect_error("groups:\n  - {group: a, topic: t, channels: [{name: c, field: f}]}\n", "bad.yaml:1: name: missing");
-  expect_error("name: x\n", "bad.yaml:1: groups: must be a non-empty list");
+      "bad.yaml:5:17: groups[1].channels[0]: missing required key 'field'");
+  expect_error("groups:\n  - {group: a, topic: t, channels: [{name: c, field: f}]}\n",
+               "bad.yaml:1:1: (top level): missing required key 'name'");
+  expect_error("name: x\n", "bad.yaml:1:1: groups = null: must be a non-empty list");
   expect_error("name: x\ngroups:\n  - {group: a, topic: t, vectors: [{names: [a, b, c]}]}\n",
-               "bad.yaml:3: groups[0].vectors[0].fields: missing");
+               "bad.yaml:3:36: groups[0].vectors[0]: missing required key 'fields'");
+  // location() carries the file, the mapping's line and column and the missing key's path
+  try {
+    ParseLogMap("name: x\ngroups:\n  - group: a\n    channels: [{name: c, field: f}]\n", "bad.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const LogMapError& e) {
+    EXPECT_EQ(e.location().file, "bad.yaml");
+    EXPECT_EQ(e.location().line, 3);
+    EXPECT_EQ(e.location().column, 5);
+    EXPECT_EQ(e.location().key, "groups[0].topic");
+  }
+  // numbers are read exactly, and a map's numbers are finite
+  const LogMap exact = ParseLogMap(
+      "name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f, scale: 0.1, offset: 1e-300}]}\n",
+      "ok.yaml");
+  EXPECT_EQ(exact.groups[0].channels[0].scale, 0.1);
+  EXPECT_EQ(exact.groups[0].channels[0].offset, 1e-300);
+  expect_error("name: x\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f, scale: .inf}]}\n",
+               "groups[0].channels[0].scale = '.inf': expected a finite number");
+  expect_error("name: x\ngroups:\n  - {group: a, topic: t, flag: perhaps, channels: [{name: c, field: f}]}\n",
+               "groups[0].flag = 'perhaps': expected true or false");
+  expect_error("name: x\nname: y\ngroups:\n  - {group: a, topic: t, channels: [{name: c, field: f}]}\n",
+               "bad.yaml:2:1: name: duplicate key");
 }
 
 // A map whose every group is optional and absent from the log: a clear error, not an empty grid.
