@@ -1,16 +1,19 @@
 #include "campaign/export.h"
 
-#include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include <hdf5.h>
 
 #include "campaign/runner.h"
-#include "common/yaml.h"
+#include "common/controls.h"
+#include "common/csv.h"
+#include "common/format.h"
 #include "sensors/measurement.h"
 #include "sim/errors.h"
 
@@ -18,8 +21,6 @@ namespace fs = std::filesystem;
 
 namespace helisim::campaign {
 namespace {
-
-const char* kInputs[] = {"u_col", "u_lat", "u_lon", "u_ped"};
 
 std::vector<std::string> SensorNames() {
   std::vector<std::string> v;
@@ -33,17 +34,11 @@ std::vector<std::string> SensorUnits() {
   return v;
 }
 
-void AppendNumber(std::string* s, double v) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof(buf), v);
-  s->append(buf, res.ptr);
-}
-
 }  // namespace
 
 std::vector<std::string> TrainingColumns(const std::vector<sim::LogColumn>& log_columns, bool residuals) {
   std::vector<std::string> cols = {"t"};
-  for (const char* u : kInputs) cols.push_back(u);
+  for (const char* u : common::kControlNames) cols.push_back(u);
   for (const auto& s : SensorNames()) cols.push_back(s);
   for (const auto& c : log_columns)
     if (c.name.size() > 4 && c.name.compare(c.name.size() - 4, 4, "_new") == 0) cols.push_back(c.name);
@@ -71,7 +66,8 @@ void TrainingCsvWriter::Begin(const std::vector<sim::LogColumn>& columns) {
   const std::vector<std::string> out = TrainingColumns(columns, residuals_);
   std::string header;
   for (const auto& name : out) {
-    header += (header.empty() ? "" : ",") + name;
+    if (!header.empty()) header += ',';
+    common::AppendCsvField(&header, name);
     // labels come from fault_<channel> (present only for faulty channels; 0 elsewhere)
     const std::string src = name.rfind("label_", 0) == 0 ? "fault_" + name.substr(6) : name;
     const auto it = index.find(src);
@@ -87,7 +83,7 @@ void TrainingCsvWriter::Row(const std::vector<double>& values) {
     if (source_[i] < 0)
       buffer_ += '0';
     else
-      AppendNumber(&buffer_, values[static_cast<size_t>(source_[i])]);
+      common::AppendShortest(&buffer_, values[static_cast<size_t>(source_[i])]);
   }
   buffer_ += '\n';
   if (buffer_.size() > (1 << 16)) {
@@ -205,6 +201,17 @@ void AttrDouble(hid_t obj, const char* name, double value) {
   H5Sclose(space);
 }
 
+// The text of a run's training CSV, read whole (records through common::CsvReader); false if the
+// run has no file.
+bool ReadRunCsv(const std::string& path, std::string* text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  *text = ss.str();
+  return true;
+}
+
 std::string RunCsv(const std::string& dir, long run) {
   char name[64];
   std::snprintf(name, sizeof(name), "/runs/run_%06ld.csv", run);
@@ -228,28 +235,25 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
   hsize_t S = 0;
   std::vector<std::string> header;
   double dt = 0.0;
+  std::string text;
+  std::vector<std::string> fields;
   for (const auto& m : meta) {
-    std::ifstream in(RunCsv(tdir, m.run));
-    if (!in) continue;
-    std::string line;
-    std::getline(in, line);
-    if (header.empty()) header = SplitCsvLine(line);
+    if (!ReadRunCsv(RunCsv(tdir, m.run), &text)) continue;
+    common::CsvReader reader(text);
+    if (!reader.Next(&fields)) fields.assign(1, "");
+    if (header.empty()) header = fields;
     hsize_t n = 0;
-    std::string second;
-    while (std::getline(in, line)) {
-      if (n == 1) second = line;
+    while (reader.Next(&fields)) {
+      if (n == 1 && dt == 0.0) dt = std::stod(fields[0]);
       ++n;
     }
-    if (dt == 0.0 && !second.empty()) dt = std::stod(second.substr(0, second.find(',')));
     S = std::max(S, n);
   }
   std::vector<int> in_idx, sens_idx, fresh_idx, label_idx, res_idx;
   std::vector<std::string> fresh_names, res_names;
   for (size_t i = 0; i < header.size(); ++i) {
     const std::string& h = header[i];
-    bool is_input = false;
-    for (const char* u : kInputs) is_input |= h == u;
-    if (is_input)
+    if (common::ControlIndex(h))
       in_idx.push_back(static_cast<int>(i));
     else if (h.rfind("label_", 0) == 0)
       label_idx.push_back(static_cast<int>(i));
@@ -337,22 +341,16 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
     std::fill(vf.begin(), vf.end(), 0);
     std::fill(vl.begin(), vl.end(), 0);
     std::fill(vm.begin(), vm.end(), 0);
-    std::ifstream in(RunCsv(tdir, meta[r].run));
-    if (in) {
-      std::string line;
-      std::getline(in, line);
-      if (SplitCsvLine(line) != header)
+    if (ReadRunCsv(RunCsv(tdir, meta[r].run), &text)) {
+      common::CsvReader reader(text);
+      if (!reader.Next(&fields)) fields.assign(1, "");
+      if (fields != header)
         throw sim::OutputError(RunCsv(tdir, meta[r].run) + ": its columns differ from the other runs'");
       hsize_t k = 0;
       std::vector<double> row(header.size());
-      while (std::getline(in, line) && k < S) {
-        // fast split of a numeric line
-        const char* p = line.c_str();
-        for (size_t j = 0; j < header.size(); ++j) {
-          char* end = nullptr;
-          row[j] = std::strtod(p, &end);
-          p = *end == ',' ? end + 1 : end;
-        }
+      while (k < S && reader.Next(&fields)) {
+        for (size_t j = 0; j < header.size(); ++j)
+          row[j] = j < fields.size() ? std::strtod(fields[j].c_str(), nullptr) : 0.0;
         for (hsize_t j = 0; j < U; ++j) vin[k * U + j] = row[static_cast<size_t>(in_idx[j])];
         for (hsize_t j = 0; j < C; ++j) {
           vs[k * C + j] = row[static_cast<size_t>(sens_idx[j])];

@@ -13,7 +13,9 @@
 
 #include <unistd.h>
 
+#include "common/csv.h"
 #include "common/file.h"
+#include "common/format.h"
 #include "sensors/rng.h"
 #include "sim/errors.h"
 #include "sim/summary.h"
@@ -26,14 +28,12 @@ namespace {
 constexpr int kFixedColumns = 7;
 constexpr int kTailColumns = 9;
 
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos && (s.empty() || (s.front() != ' ' && s.back() != ' '))) return s;
-  std::string q = "\"";
-  for (char ch : s) {
-    if (ch == '"') q += '"';
-    q += ch == '\n' || ch == '\r' ? ' ' : ch;
-  }
-  return q + "\"";
+// A runs.csv record is one line: a line break inside a (quoted) field becomes a space, so that the
+// journal and runs.csv can be read line by line.
+std::string OneLine(std::string record) {
+  for (char& ch : record)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  return record;
 }
 
 std::string Hex(uint64_t v) {
@@ -203,56 +203,44 @@ std::string MethodFileName(const std::string& method) {
   return s;
 }
 
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char ch = line[i];
-    if (quoted) {
-      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cur += '"';
-        ++i;
-      } else if (ch == '"') {
-        quoted = false;
-      } else {
-        cur += ch;
-      }
-    } else if (ch == '"') {
-      quoted = true;
-    } else if (ch == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else if (ch != '\n' && ch != '\r') {
-      cur += ch;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 std::string RunsCsvHeader(const Campaign& c) {
   std::string h = "run,seed,method,case,fault_channel,fault_type,magnitude";
-  for (const auto& p : c.parameters) h += "," + CsvField(p.key_path);
-  h += ",status,status_reason,duration_flown,detected,detection_time_s,isolated_channel,peak_statistic,false_alarms,"
-       "false_alarm_detail\n";
-  return h;
+  for (const auto& p : c.parameters) {
+    h += ',';
+    common::AppendCsvField(&h, p.key_path);
+  }
+  return OneLine(std::move(h)) +
+         ",status,status_reason,duration_flown,detected,detection_time_s,isolated_channel,peak_statistic,false_alarms,"
+         "false_alarm_detail\n";
 }
 
 std::string FormatRunRow(const RunRecord& r) {
-  std::string s = std::to_string(r.run) + "," + std::to_string(r.seed) + "," + CsvField(r.method) + "," +
-                  CsvField(r.fault_case) + "," + CsvField(r.fault_channel) + "," + CsvField(r.fault_type) + "," +
-                  CsvField(r.magnitude);
-  for (const auto& v : r.values) s += "," + CsvField(v);
-  s += "," + CsvField(r.status) + "," + CsvField(r.status_reason) + "," + common::FormatDouble(r.duration_flown) + "," +
-       (r.detected ? "1" : "0") + "," + common::FormatDouble(r.detection_time_s) + "," + CsvField(r.isolated_channel) +
-       "," + common::FormatDouble(r.peak_statistic) + "," + std::to_string(r.false_alarms) + "," +
-       CsvField(r.false_alarm_detail) + "\n";
-  return s;
+  std::string s = std::to_string(r.run) + "," + std::to_string(r.seed);
+  auto field = [&s](const std::string& text) {
+    s += ',';
+    common::AppendCsvField(&s, text);
+  };
+  auto number = [&s](double v) { s += "," + common::FormatDouble(v); };
+  field(r.method);
+  field(r.fault_case);
+  field(r.fault_channel);
+  field(r.fault_type);
+  field(r.magnitude);
+  for (const auto& v : r.values) field(v);
+  field(r.status);
+  field(r.status_reason);
+  number(r.duration_flown);
+  s += r.detected ? ",1" : ",0";
+  number(r.detection_time_s);
+  field(r.isolated_channel);
+  number(r.peak_statistic);
+  s += "," + std::to_string(r.false_alarms);
+  field(r.false_alarm_detail);
+  return OneLine(std::move(s)) + "\n";
 }
 
 RunRecord ParseRunRow(const Campaign& c, const std::string& line) {
-  const std::vector<std::string> f = SplitCsvLine(line);
+  const std::vector<std::string> f = common::SplitCsvLine(line);
   const size_t np = c.parameters.size();
   if (f.size() != kFixedColumns + np + kTailColumns)
     throw sim::ScenarioError("runs.csv: a row has " + std::to_string(f.size()) + " fields, expected " +

@@ -51,13 +51,12 @@ struct RunRecord {
 /// status,status_reason,duration_flown,detected,detection_time_s,isolated_channel,peak_statistic,
 /// false_alarms,false_alarm_detail
 std::string RunsCsvHeader(const Campaign& campaign);
-/// One CSV line (with '\n'); strings quoted where needed, numbers in shortest round-trip form.
+/// One CSV line (with '\n'); strings quoted where needed (common/csv.h), a line break inside one
+/// written as a space, numbers in shortest round-trip form.
 std::string FormatRunRow(const RunRecord& record);
-/// Inverse of FormatRunRow (for tables and resume). Throws InputError-like ScenarioError on a
-/// malformed line.
+/// Inverse of FormatRunRow (for tables and resume; fields split by common::SplitCsvLine). Throws
+/// InputError-like ScenarioError on a malformed line.
 RunRecord ParseRunRow(const Campaign& campaign, const std::string& line);
-/// Splits one CSV line into fields (RFC 4180 quoting).
-std::vector<std::string> SplitCsvLine(const std::string& line);
 
 /// The record of a run from its plan (cell, values) and result.
 RunRecord RecordOf(const Campaign& campaign, const RunPlan& plan, const sim::RunResult& result);

@@ -31,15 +31,37 @@ std::vector<std::string> SplitCsvLine(std::string_view line) {
   return fields;
 }
 
+void CsvReader::SkipBlankAndComments() {
+  while (pos_ < text_.size()) {
+    size_t i = pos_;
+    while (i < text_.size() && (text_[i] == ' ' || text_[i] == '\t')) ++i;
+    const bool blank = i == text_.size() || text_[i] == '\n' || text_[i] == '\r';
+    if (!blank && text_[i] != '#') return;
+    const size_t eol = text_.find('\n', i);
+    pos_ = eol == std::string_view::npos ? text_.size() : eol + 1;
+    ++next_line_;
+  }
+}
+
 bool CsvReader::Next(std::vector<std::string>* fields) {
   fields->clear();
   unterminated_ = false;
+  if (options_.skip_blank_and_comments) SkipBlankAndComments();
   if (pos_ >= text_.size()) return false;
   record_line_ = next_line_;
   const size_t start = pos_;
   std::string cur;
   bool quoted = false;      // inside a quoted field
   bool was_quoted = false;  // the current field started with a quote
+  size_t kept = 0;          // trim: characters of cur that stay (the quoted part, or up to the last non-blank)
+  auto is_blank = [](char c) { return c == ' ' || c == '\t'; };
+  auto end_field = [&] {
+    if (options_.trim) cur.resize(kept);
+    fields->push_back(std::move(cur));
+    cur.clear();
+    was_quoted = false;
+    kept = 0;
+  };
   size_t end = text_.size();
   while (pos_ < text_.size()) {
     const char ch = text_[pos_];
@@ -51,6 +73,7 @@ bool CsvReader::Next(std::vector<std::string>* fields) {
           continue;
         }
         quoted = false;
+        kept = cur.size();
         ++pos_;
         continue;
       }
@@ -65,9 +88,7 @@ bool CsvReader::Next(std::vector<std::string>* fields) {
       continue;
     }
     if (ch == ',') {
-      fields->push_back(std::move(cur));
-      cur.clear();
-      was_quoted = false;
+      end_field();
       ++pos_;
       continue;
     }
@@ -78,12 +99,17 @@ bool CsvReader::Next(std::vector<std::string>* fields) {
       ++next_line_;
       break;
     }
+    if (options_.trim && is_blank(ch) && cur.empty() && !was_quoted) {
+      ++pos_;  // a leading blank
+      continue;
+    }
     cur += ch;
+    if (options_.trim && !is_blank(ch)) kept = cur.size();
     ++pos_;
   }
-  if (pos_ >= text_.size() && end == text_.size()) end = text_.size();
   unterminated_ = quoted;
-  fields->push_back(std::move(cur));
+  if (unterminated_) kept = cur.size();
+  end_field();
   raw_ = text_.substr(start, end - start);
   return true;
 }

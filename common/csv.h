@@ -7,7 +7,7 @@
 /// trailing space; a double quote inside is doubled. Numbers go through common/format.h.
 /// Reading: fields separated by commas; a quoted field may hold commas, doubled quotes and line
 /// breaks; a record ends at an unquoted line break (LF or CRLF). Unquoted fields are returned as
-/// they are (a reader that wants them trimmed says so).
+/// they are, unless the reader is asked to trim them (CsvOptions: the policy of the log tables).
 
 #include <string>
 #include <string_view>
@@ -24,10 +24,20 @@ void AppendCsvField(std::string* out, const std::string& s);
 /// '\r' or '\n' is dropped).
 std::vector<std::string> SplitCsvLine(std::string_view line);
 
+/// How lenient a CsvReader is (all off: RFC 4180 as written).
+struct CsvOptions {
+  /// Spaces and tabs around an unquoted field are dropped, and a quote after leading spaces still
+  /// opens a quoted field (whose content is kept as it is).
+  bool trim = false;
+  /// Lines that are blank (spaces and tabs only) or whose first non-blank character is '#' are
+  /// skipped, quotes in them included.
+  bool skip_blank_and_comments = false;
+};
+
 /// Reads records one at a time from CSV text, tracking the line each record starts on.
 class CsvReader {
  public:
-  explicit CsvReader(std::string_view text) : text_(text) {}
+  explicit CsvReader(std::string_view text, CsvOptions options = {}) : text_(text), options_(options) {}
   /// The next record's fields; false at the end of the text. A quoted field left open at the end
   /// of the text ends there (unterminated() tells).
   bool Next(std::vector<std::string>* fields);
@@ -39,7 +49,10 @@ class CsvReader {
   bool unterminated() const { return unterminated_; }
 
  private:
+  void SkipBlankAndComments();
+
   std::string_view text_;
+  CsvOptions options_;
   size_t pos_ = 0;
   int next_line_ = 1;
   int record_line_ = 0;

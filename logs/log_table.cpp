@@ -7,36 +7,19 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/csv.h"
+#include "common/format.h"
 #include "logs/errors.h"
 
 namespace helisim::logs {
 namespace {
-
-std::string Trim(const std::string& s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && (s[a] == ' ' || s[a] == '\t')) ++a;
-  while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t' || s[b - 1] == '\r')) --b;
-  return s.substr(a, b - a);
-}
-
-std::vector<std::string> SplitFields(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
 
 std::string Where(const std::string& origin, int line) { return origin + ":" + std::to_string(line); }
 
 }  // namespace
 
 std::vector<std::string> SplitNames(const std::string& list) {
-  std::vector<std::string> out = SplitFields(list);
+  std::vector<std::string> out = common::SplitList(list);
   for (const auto& s : out)
     if (s.empty()) throw OptionError("empty name in the list '" + list + "'");
   return out;
@@ -53,15 +36,12 @@ LogTable LogTable::ReadCsv(const std::string& path) {
 LogTable LogTable::ParseCsv(const std::string& text, const std::string& origin) {
   LogTable t;
   t.origin_ = origin;
-  std::istringstream in(text);
-  std::string line;
-  int line_no = 0;
+  common::CsvReader reader(text, {/*trim=*/true, /*skip_blank_and_comments=*/true});
+  std::vector<std::string> fields;
   bool have_header = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string trimmed = Trim(line);
-    if (trimmed.empty() || trimmed[0] == '#') continue;
-    std::vector<std::string> fields = SplitFields(line);
+  while (reader.Next(&fields)) {
+    const int line_no = reader.line();
+    if (reader.unterminated()) throw LogFormatError(Where(origin, line_no) + ": a quoted field is not closed");
     if (!have_header) {
       for (std::size_t c = 0; c < fields.size(); ++c) {
         if (fields[c].empty())
@@ -164,12 +144,12 @@ double LogTable::CheckUniformTime(const RowRange& range, double rel_tol) const {
   for (Eigen::Index i = range.begin + 1; i < range.end; ++i) {
     const double step = t[static_cast<std::size_t>(i)] - t[static_cast<std::size_t>(i - 1)];
     if (!std::isfinite(step) || std::abs(step - dt) > rel_tol * dt) {
-      std::ostringstream os;
-      os.precision(9);
-      os << Where(origin_, LineOf(i)) << ": time column 't' is not uniform: step " << step
-         << " s from t = " << t[static_cast<std::size_t>(i - 1)] << " s, median step " << dt << " s (tolerance "
-         << rel_tol * 100 << "%); hint: resample the log to a uniform rate or select a gap-free range with --from/--to";
-      throw NonUniformTimeError(os.str());
+      auto num = [](double v) { return common::FormatSignificant(v, 9); };
+      throw NonUniformTimeError(Where(origin_, LineOf(i)) + ": time column 't' is not uniform: step " + num(step) +
+                                " s from t = " + num(t[static_cast<std::size_t>(i - 1)]) + " s, median step " +
+                                num(dt) + " s (tolerance " + num(rel_tol * 100) +
+                                "%); hint: resample the log to a uniform rate or select a gap-free range with "
+                                "--from/--to");
     }
   }
   // the mean step is more precise than any single step of rounded time stamps

@@ -4,9 +4,10 @@
 /// error names the file, the line and the column. Used rows are checked for NaN/Inf (an empty cell
 /// reads as NaN); the time column `t` is checked for uniform sampling; rows are selected by time.
 ///
-/// Format: fields separated by ',', surrounding spaces and a trailing '\r' ignored, blank lines and
-/// lines starting with '#' skipped. Cells are parsed with strtod (so "nan" and "inf" are read and
-/// reported later, only if used); any other non-numeric cell is an error at once.
+/// Format: CSV as common/csv.h reads it (RFC 4180: a field may be quoted, with commas, doubled
+/// quotes and line breaks inside; LF or CRLF line ends), with the log tables' policy: spaces around
+/// unquoted fields ignored, blank lines and lines starting with '#' skipped. Cells are parsed with strtod (so "nan" and
+/// "inf" are read and reported later, only if used); any other non-numeric cell is an error at once.
 
 #include <optional>
 #include <string>
@@ -62,7 +63,7 @@ class LogTable {
   Eigen::Index rows_ = 0;
 };
 
-/// Splits "a,b,c" into names (trimmed; empty items are an OptionError).
+/// Splits "a,b,c" into names (common::SplitList: trimmed; empty items are an OptionError).
 std::vector<std::string> SplitNames(const std::string& list);
 
 }  // namespace helisim::logs

@@ -16,6 +16,7 @@
 #include "campaign/report.h"
 #include "campaign/runner.h"
 #include "campaign_test_util.h"
+#include "common/csv.h"
 #include "sensors/rng.h"
 #include "sim/errors.h"
 
@@ -355,7 +356,7 @@ TEST(CampaignReport, TablesAgreeWithRunsCsv) {
   std::getline(t, line);
   int rows = 0;
   while (std::getline(t, line)) {
-    const auto f = SplitCsvLine(line);
+    const auto f = common::SplitCsvLine(line);
     const auto& e = cnt.at(f[1] + "/" + f[2]);
     EXPECT_EQ(std::stol(f[3]), static_cast<long>(e[0]));
     EXPECT_EQ(std::stol(f[5]), static_cast<long>(e[1]));
