@@ -8,6 +8,7 @@
 
 #include "campaign/runner.h"
 #include "common/file.h"
+#include "common/format.h"
 #include "sim/errors.h"
 #include "sim/summary.h"
 
@@ -43,13 +44,6 @@ double GammaP(double a, double x) {
     if (std::abs(del - 1.0) < 1e-15) break;
   }
   return 1.0 - std::exp(-x + a * std::log(x) - gln) * h;
-}
-
-std::string Num(double v, int digits = 3) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
 }
 
 std::string Upper(std::string s) {
@@ -271,8 +265,8 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
         md += "\n";
       };
       row("Runs", [](const CellAggregate& a) { return std::to_string(a.runs); });
-      row("Mean detection time (s)", [](const CellAggregate& a) { return Num(a.mean_time(), 2); });
-      row("Std detection time (s)", [](const CellAggregate& a) { return Num(a.std_time(), 2); });
+      row("Mean detection time (s)", [](const CellAggregate& a) { return common::FormatFixed(a.mean_time(), 2); });
+      row("Std detection time (s)", [](const CellAggregate& a) { return common::FormatFixed(a.std_time(), 2); });
       row("Undetected faults", [](const CellAggregate& a) { return std::to_string(a.undetected()); });
       row("Misisolated", [](const CellAggregate& a) { return std::to_string(a.misisolated); });
       row("False alarms", [](const CellAggregate& a) { return std::to_string(a.false_alarms); });
@@ -310,7 +304,9 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
         for (const auto& ch : c.channels)
           for (const auto& a : rep.cells)
             if (a.method == m.name && a.fault_case == cs && a.channel == ch)
-              md += " " + (a.undetected() > 0 || a.detected == 0 ? std::string("-") : Num(a.mean_time(), 2)) + " |";
+              md += " " +
+                    (a.undetected() > 0 || a.detected == 0 ? std::string("-") : common::FormatFixed(a.mean_time(), 2)) +
+                    " |";
         md += "\n";
       }
       md += "\n";
@@ -326,10 +322,11 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
                                   : "\n|---|---:|---:|---:|---:|---:|\n";
       for (const auto& f : rep.false_alarms) {
         if (f.method != m.name) continue;
-        md += "| " + f.channel + " | " + std::to_string(f.runs) + " | " + Num(f.hours, 3) + " | " +
-              std::to_string(f.alarms) + " | " + Num(f.rate(), 3) + " | " + Num(f.rate_lo(), 3) + " - " +
-              Num(f.rate_hi(), 3) + " |" +
-              (c.calibration.enabled ? " " + Num(c.calibration.false_alarms_per_hour, 3) + " |" : "") + "\n";
+        md += "| " + f.channel + " | " + std::to_string(f.runs) + " | " + common::FormatFixed(f.hours, 3) + " | " +
+              std::to_string(f.alarms) + " | " + common::FormatFixed(f.rate(), 3) + " | " +
+              common::FormatFixed(f.rate_lo(), 3) + " - " + common::FormatFixed(f.rate_hi(), 3) + " |" +
+              (c.calibration.enabled ? " " + common::FormatFixed(c.calibration.false_alarms_per_hour, 3) + " |" : "") +
+              "\n";
       }
       md += "\n";
     }

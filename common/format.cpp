@@ -31,7 +31,7 @@ std::string FormatShortest(double v) {
 std::string FormatJsonNumber(double v) { return std::isfinite(v) ? FormatShortest(v) : "null"; }
 
 std::string FormatFixed(double v, int digits, const char* nonfinite) {
-  if (!std::isfinite(v)) return nonfinite;
+  if (!std::isfinite(v) && nonfinite) return nonfinite;
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
   return buf;

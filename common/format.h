@@ -20,10 +20,12 @@ std::string FormatShortest(double v);
 /// JSON number: the shortest round-trip text, `null` for a non-finite value.
 std::string FormatJsonNumber(double v);
 
-/// printf "%.*f": `digits` after the point (tables); `nonfinite` for NaN and Inf.
+/// printf "%.*f": `digits` after the point (tables); `nonfinite` for NaN and Inf (nullptr: printf's
+/// own "nan", "-nan", "inf", "-inf", as an ostream in std::fixed writes them).
 std::string FormatFixed(double v, int digits, const char* nonfinite = "-");
 
-/// printf "%.*g": `digits` significant digits (human messages).
+/// printf "%.*g": `digits` significant digits (human messages; an ostream with precision(digits)
+/// writes the same).
 std::string FormatSignificant(double v, int digits);
 
 /// A JSON string literal of `s`, quotes included.

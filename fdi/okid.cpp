@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "common/format.h"
 #include "fdi/errors.h"
 
 namespace helisim::fdi {
@@ -214,14 +215,12 @@ void CheckInputExcitation(const std::vector<Experiment>& experiments, const std:
   for (Eigen::Index i = 0; i < m; ++i) {
     const double floor = 1e-12 * std::max(std::abs(mean(i)), 1e-300);
     if (!(sd(i) > floor)) {
-      std::ostringstream os;
-      os.precision(10);
-      os << "input " << InputLabel(input_names, static_cast<int>(i)) << " never moved (constant " << mean(i)
-         << " over all " << n
-         << " identification samples), so its effect cannot be identified; hint: remove it from "
-            "--inputs or use data in which it is excited";
       throw ConstantInputError(
-          os.str(), i < static_cast<Eigen::Index>(input_names.size()) ? input_names[i] : "input " + std::to_string(i));
+          "input " + InputLabel(input_names, static_cast<int>(i)) + " never moved (constant " +
+              common::FormatSignificant(mean(i), 10) + " over all " + std::to_string(n) +
+              " identification samples), so its effect cannot be identified; hint: remove it from "
+              "--inputs or use data in which it is excited",
+          i < static_cast<Eigen::Index>(input_names.size()) ? input_names[i] : "input " + std::to_string(i));
     }
   }
   if (m < 2) return;

@@ -9,6 +9,8 @@
 #include <limits>
 #include <sstream>
 
+#include "common/format.h"
+
 namespace helisim::logs::ulog {
 namespace {
 
@@ -192,15 +194,13 @@ bool DecodeValue(const std::string& key, const std::uint8_t* p, std::size_t n, V
   }
   const std::size_t es = BaseTypeSize(*bt);
   const std::size_t have = std::min(count, n / es);
-  std::ostringstream o;
-  o.precision(9);
+  out.text.clear();
   for (std::size_t i = 0; i < have; ++i) {
     const double x = LoadAs(*bt, p + i * es);
     if (i == 0) out.number = x;
-    o << (i ? "," : "") << x;
+    out.text += (i ? "," : "") + common::FormatSignificant(x, 9);
   }
   if (have == 0) out.number = std::numeric_limits<double>::quiet_NaN();
-  out.text = o.str();
   return true;
 }
 

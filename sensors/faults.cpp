@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
+#include "common/format.h"
 #include "sensors/errors.h"
 
 namespace helisim::sensors {
@@ -15,11 +15,8 @@ constexpr double kMaxDelay = 60.0;  // s, bound of the delay buffer
 constexpr std::array<const char*, 7> kTypeNames = {"stuck",  "drift",        "multiplicative", "noise",
                                                    "spikes", "intermittent", "delay"};
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+// numbers in messages: 10 significant digits ("%.10g")
+std::string Num(double v) { return common::FormatSignificant(v, 10); }
 
 std::string Violated(const std::string& key, double v, const std::string& constraint) {
   return key + " = " + Num(v) + ". Violated constraint: " + constraint;

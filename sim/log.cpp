@@ -1,9 +1,9 @@
 #include "sim/log.h"
 
-#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
+#include "common/format.h"
 #include "sim/errors.h"
 
 namespace helisim::sim {
@@ -72,16 +72,9 @@ void CsvLogWriter::Begin(const std::vector<LogColumn>& columns) {
 
 void CsvLogWriter::Row(const std::vector<double>& values) {
   if (!file_) throw OutputError(path_ + ": row written before Begin()");
-  char buf[32];
   for (size_t i = 0; i < values.size(); ++i) {
     if (i) buffer_ += ',';
-    const double v = values[i];
-    if (std::isfinite(v)) {
-      auto r = std::to_chars(buf, buf + sizeof(buf), v);
-      buffer_.append(buf, r.ptr);
-    } else {
-      buffer_ += std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-    }
+    common::AppendShortest(&buffer_, values[i]);
   }
   buffer_ += '\n';
   if (buffer_.size() > (1 << 16)) Flush();

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <btBulletCollisionCommon.h>
+
+#include "common/format.h"
 
 namespace helisim::sim {
 
@@ -32,12 +33,8 @@ btTransform BtPose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
                      Bt(p));
 }
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+// numbers in messages: 6 significant digits ("%.6g", as an ostream writes them)
+std::string Num(double v) { return common::FormatSignificant(v, 6); }
 std::string Vec(const Eigen::Vector3d& v) { return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]"; }
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 bool Within(const Eigen::Vector3d& v, double limit) { return v.allFinite() && v.cwiseAbs().maxCoeff() <= limit; }

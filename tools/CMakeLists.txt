@@ -1,7 +1,7 @@
 # tools/: the plotting library and the `helisim` command line. Only tools/ decides exit codes.
 add_library(helisim_plot STATIC plot.cpp)
 target_include_directories(helisim_plot PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(helisim_plot PRIVATE helisim_opencv)
+target_link_libraries(helisim_plot PUBLIC helisim_common PRIVATE helisim_opencv)
 target_compile_options(helisim_plot PRIVATE ${HELISIM_WARNINGS})
 
 file(GLOB HELISIM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

@@ -128,11 +128,10 @@ LoadedLog LoadLog(const std::string& path, const std::vector<std::string>& input
   return l;
 }
 
+// a percentage in a 7-character column, 2 decimals
 std::string Pct(double v) {
-  if (!std::isfinite(v)) return "    n/a";
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(2) << std::setw(7) << v;
-  return os.str();
+  const std::string s = common::FormatFixed(v, 2, "n/a");
+  return std::string(s.size() < 7 ? 7 - s.size() : 0, ' ') + s;
 }
 
 void EnsureDir(const std::string& dir) {
@@ -304,8 +303,8 @@ int RunIdentify(const IdentifyArgs& a) {
     os << (a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model")) << ": order " << m.order
        << (a.order == "auto" ? " (largest gap of the Hankel singular values)" : " (given)") << ", dt = " << m.dt
        << " s, regression rank " << d.observer_markov.regression_rank << " of " << d.observer_markov.regression_size
-       << ", observer |eig| max " << std::setprecision(4) << (m.A - m.K * m.C).eigenvalues().cwiseAbs().maxCoeff()
-       << std::setprecision(6) << "\n";
+       << ", observer |eig| max " << common::FormatSignificant((m.A - m.K * m.C).eigenvalues().cwiseAbs().maxCoeff(), 4)
+       << "\n";
     if (d.observer_from_riccati)
       os << "  note: the gain from the observer Markov parameters gave an unstable observer (spectral radius "
          << d.observer_spectral_radius
@@ -313,8 +312,8 @@ int RunIdentify(const IdentifyArgs& a) {
             "gain of the identified (A, C) instead\n";
     os << "  Hankel singular values:";
     for (Eigen::Index i = 0; i < std::min<Eigen::Index>(m.hankel_singular_values.size(), m.order + 4); ++i)
-      os << (i == m.order ? " |" : "") << " " << std::setprecision(4) << m.hankel_singular_values(i);
-    os << std::setprecision(6) << "\n";
+      os << (i == m.order ? " |" : "") << " " << common::FormatSignificant(m.hankel_singular_values(i), 4);
+    os << "\n";
   }
   std::vector<const fdi::StateSpaceModel*> ptrs;
   for (const auto& m : bank.models) ptrs.push_back(&m);
@@ -394,11 +393,10 @@ int RunValidate(const ValidateArgs& a) {
       const fdi::WhitenessResult wr = fdi::ResidualWhiteness(ei, a.lags);
       all_white = all_white && wr.white;
       os << "  " << std::left << std::setw(22) << m.outputs[i] << std::right << "  " << Pct(fit[i].one_step_vaf)
-         << "   " << Pct(fit[i].k10_vaf) << "   " << Pct(fit[i].k50_vaf) << "             " << std::fixed
-         << std::setprecision(0) << std::setw(3) << 100.0 * wr.fraction_inside << "% of " << wr.lags << " lags    "
-         << std::setprecision(1) << wr.ljung_box_q << " / " << wr.chi2_95 << (wr.white ? "  white" : "  NOT white")
-         << "\n"
-         << std::defaultfloat << std::setprecision(6);
+         << "   " << Pct(fit[i].k10_vaf) << "   " << Pct(fit[i].k50_vaf) << "             " << std::setw(3)
+         << common::FormatFixed(100.0 * wr.fraction_inside, 0, nullptr) << "% of " << wr.lags << " lags    "
+         << common::FormatFixed(wr.ljung_box_q, 1, nullptr) << " / " << common::FormatFixed(wr.chi2_95, 1, nullptr)
+         << (wr.white ? "  white" : "  NOT white") << "\n";
       js << (first_json ? "\n" : ",\n") << "    {\"name\": " << common::JsonString(m.outputs[i]) << ", \"model\": " << k
          << ", \"one_step_vaf\": " << JsonNumber(fit[i].one_step_vaf) << ", \"k10_vaf\": " << JsonNumber(fit[i].k10_vaf)
          << ", \"k50_vaf\": " << JsonNumber(fit[i].k50_vaf) << ", \"whiteness\": {\"lags\": " << wr.lags

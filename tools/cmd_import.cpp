@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "common/format.h"
 #include "fdi/errors.h"
 #include "logs/log_import.h"
 #include "logs/ulog.h"
@@ -43,11 +44,7 @@ std::string MapsDir(const ImportArgs& a) {
   return HELISIM_DEFAULT_MAPS_DIR;  // the source tree's scenarios/maps (tools/CMakeLists.txt)
 }
 
-std::string Fixed(double v, int prec) {
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(prec) << v;
-  return o.str();
-}
+std::string Fixed(double v, int prec) { return common::FormatFixed(v, prec, nullptr); }
 
 std::string Segments(const std::vector<logs::Segment>& s) {
   if (s.empty()) return "none found";

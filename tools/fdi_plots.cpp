@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
+#include "common/format.h"
 #include "tools/plot.h"
 
 namespace helisim::tools {
@@ -90,14 +90,12 @@ std::vector<std::string> WriteFdiPlots(const sim::MemoryLog& log, const std::vec
       b.series.push_back(env);
     }
     for (const auto* f : mine) {
-      char buf[96];
-      std::snprintf(buf, sizeof(buf), "%s onset", f->type.c_str());
       a.shades.push_back({f->onset_s, f->end_s, a.shades.empty() ? "fault active" : ""});
-      a.vlines.push_back({f->onset_s, buf, 4});
+      a.vlines.push_back({f->onset_s, f->type + " onset", 4});
       b.vlines.push_back({f->onset_s, "", 4});
       if (f->detected) {
-        std::snprintf(buf, sizeof(buf), "detected after %.2f s", f->detection_time_s);
-        a.vlines.push_back({f->onset_s + f->detection_time_s, buf, 1});
+        a.vlines.push_back({f->onset_s + f->detection_time_s,
+                            "detected after " + common::FormatFixed(f->detection_time_s, 2, nullptr) + " s", 1});
         b.vlines.push_back({f->onset_s + f->detection_time_s, "", 1});
       }
       b.shades.push_back({f->onset_s, f->end_s, ""});

@@ -21,6 +21,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/format.h"
+
 namespace helisim::plot {
 namespace {
 
@@ -145,8 +147,7 @@ std::string FormatValue(double v, double step, double magnitude) {
     return mant + "e" + (neg ? "-" : "") + ex;
   }
   const int decimals = std::clamp(-static_cast<int>(std::floor(std::log10(step) + 1e-9)), 0, 10);
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  std::string s(buf);
+  std::string s = common::FormatFixed(v, decimals, nullptr);
   if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);  // "-0.0"
   return s;
 }
