@@ -6,6 +6,7 @@
 #include <map>
 #include <mutex>
 
+#include "common/controls.h"
 #include "fdi/io/model_io.h"
 #include "fdi/io/threshold_io.h"
 #include "sensors/measurement.h"
@@ -201,10 +202,12 @@ void ReadFdiSection(common::YamlMap m, double sample_dt, FdiSection* out, const 
 
   // the loop feeds the bank from the log's channels: every output must be a sensor channel and every
   // input one of the four controls
+  std::string controls;
+  for (const char* name : common::kControlNames) controls += (controls.empty() ? "" : ", ") + std::string(name);
   for (const auto& model : f.bank.models) {
     for (const auto& in : model.inputs)
-      if (in != "u_col" && in != "u_lat" && in != "u_lon" && in != "u_ped" && !bank_override)
-        m.Fail("bank", "model input '" + in + "' is not a control of the simulator (u_col, u_lat, u_lon, u_ped)");
+      if (!common::ControlIndex(in) && !bank_override)
+        m.Fail("bank", "model input '" + in + "' is not a control of the simulator (" + controls + ")");
     for (const auto& o : model.outputs) {
       if (!sensors::ParseChannel(o) && !bank_override)
         m.Fail("bank", "model output '" + o + "' is not a sensor channel of the simulator");

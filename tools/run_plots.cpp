@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "common/controls.h"
 #include "sensors/measurement.h"
 #include "tools/plot.h"
 
@@ -40,9 +41,9 @@ std::vector<std::string> WriteRunPlots(const sim::Scenario& sc, const sim::Memor
   {
     plot::Figure f;
     f.title = "Control inputs at the rotor" + tag;
-    const char* cols[] = {"u_col", "u_lat", "u_lon", "u_ped"};
+    const auto& cols = common::kControlNames;
     const char* names[] = {"collective", "lateral cyclic", "longitudinal cyclic", "tail rotor pitch"};
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < common::kNumControls; ++i) {
       plot::Panel p;
       p.title = names[i];
       p.xlabel = "t (s)";

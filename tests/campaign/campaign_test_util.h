@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <unistd.h>
 
+#include "common/controls.h"
 #include "fdi/io/model_io.h"
 #include "fdi/model.h"
 
@@ -22,7 +23,7 @@ inline fdi::Bank ZeroOrderBank(const std::vector<std::string>& outputs, const st
   for (size_t j = 0; j < outputs.size(); ++j) {
     fdi::StateSpaceModel m;
     m.dt = 0.01;
-    m.inputs = {"u_col", "u_lat", "u_lon", "u_ped"};
+    m.inputs = {common::kControlNames.begin(), common::kControlNames.end()};
     m.outputs = {outputs[j]};
     m.order = 1;
     m.markov_parameters = 1;

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/controls.h"
 #include "sim/run.h"
 #include "sim/scenario.h"
 
@@ -111,7 +112,7 @@ TEST(ClosedLoop, StartsWithoutAKickInASteadyWind) {
   RunOptions opt;
   opt.log = &log;
   ASSERT_EQ(helisim::sim::Run(s, opt).status, RunStatus::kCompleted);
-  for (const char* u : {"u_col", "u_lat", "u_lon", "u_ped"}) EXPECT_NEAR(log.Column(u)[1], log.Column(u)[0], 1e-9) << u;
+  for (const char* u : helisim::common::kControlNames) EXPECT_NEAR(log.Column(u)[1], log.Column(u)[0], 1e-9) << u;
   EXPECT_LT(MaxAbs(log.Column("pos_x")), 0.01);
   EXPECT_LT(MaxAbs(log.Column("pos_y")), 0.01);
   EXPECT_LT(MaxAbs(log.Column("yaw")), 1e-3);
