@@ -314,6 +314,26 @@ TEST(CampaignRunner, ResumeLosesNothingAndFliesNothingTwice) {
   EXPECT_THROW(Fly(other, d.Path("cut"), 1, true), sim::UsageError);
 }
 
+// runs.csv and the journal are read line by line: a line break inside a field is written as a space
+// (the field quoted by common/csv.h as before), and the row reads back.
+TEST(CampaignRunner, ALineBreakInAFieldIsWrittenAsASpace) {
+  RunRecord r;
+  r.run = 3;
+  r.seed = 42;
+  r.method = "okid";
+  r.fault_case = "fault_free";
+  r.status = "error";
+  r.status_reason = "set-up failed:\nline two, \"quoted\"\r\n";
+  const std::string row = FormatRunRow(r);
+  EXPECT_EQ(row.find('\n'), row.size() - 1) << row;
+  EXPECT_EQ(row.find('\r'), std::string::npos) << row;
+  EXPECT_NE(row.find(",error,\"set-up failed: line two, \"\"quoted\"\"  \","), std::string::npos) << row;
+  const RunRecord back = ParseRunRow(Campaign{}, row.substr(0, row.size() - 1));
+  EXPECT_EQ(back.status_reason, "set-up failed: line two, \"quoted\"  ");
+  EXPECT_EQ(back.method, "okid");
+  EXPECT_EQ(back.seed, 42u);
+}
+
 TEST(CampaignReport, TablesAgreeWithRunsCsv) {
   Scratch d("tables");
   const Campaign c = LoadCampaign(d.Write("c.yaml", kMatrix));
