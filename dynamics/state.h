@@ -47,6 +47,9 @@ struct Controls {
 };
 
 /// Wind at the vehicle: air-mass velocity in W (m/s) and the turbulence's angular rates in B (rad/s).
+/// Control i of u in the order col, lat, lon, ped (i = 0..3; common/controls.h names them).
+inline double ControlAt(const Controls& u, int i) { return i == 0 ? u.col : i == 1 ? u.lat : i == 2 ? u.lon : u.ped; }
+
 struct Wind {
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_B = Eigen::Vector3d::Zero();

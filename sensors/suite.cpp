@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "common/format.h"
 #include "dynamics/rotation.h"
 #include "sensors/errors.h"
 
@@ -96,11 +97,7 @@ ChannelNoise BaroDefault() {
   return n;
 }
 
-std::string FormatNumber(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string FormatNumber(double v) { return common::FormatSignificant(v, 10); }
 
 template <class T>
 std::string Prefixed(const std::string& prefix, const T& value, const std::vector<FieldSpec<T>>& specs) {

@@ -22,9 +22,7 @@ namespace {
 using S = TickSignals;
 
 double Time(const S& s, int) { return s.t; }
-double Input(const S& s, int i) {
-  return i == 0 ? s.u_prev.col : i == 1 ? s.u_prev.lat : i == 2 ? s.u_prev.lon : s.u_prev.ped;
-}
+double Input(const S& s, int i) { return dynamics::ControlAt(s.u_prev, i); }
 double StateAt(const S& s, int index) { return s.x[index]; }
 double VelocityW(const S& s, int j) { return s.v_W[j]; }
 double EulerAngle(const S& s, int j) { return s.euler[j]; }

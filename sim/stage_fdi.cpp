@@ -6,14 +6,6 @@
 #include "sim/stages.h"
 
 namespace helisim::sim {
-namespace {
-
-double ControlValue(const dynamics::Controls& u, int i) {
-  return i == 0 ? u.col : i == 1 ? u.lat : i == 2 ? u.lon : u.ped;
-}
-
-}  // namespace
-
 FdiStage::FdiStage(const FdiSection& section, double dt, fdi::ThresholdCalibrator* calibrator)
     : monitor_(section.bank, section.monitor, dt),
       envelope_from_truth_(section.envelope_from_truth),
@@ -39,7 +31,7 @@ FdiStage::FdiStage(const FdiSection& section, double dt, fdi::ThresholdCalibrato
 
 void FdiStage::Run(TickSignals& s, RunRecorder& rec) {
   s.monitor = &monitor_;
-  for (size_t i = 0; i < in_.size(); ++i) u_[static_cast<Eigen::Index>(i)] = ControlValue(s.u_prev, in_[i]);
+  for (size_t i = 0; i < in_.size(); ++i) u_[static_cast<Eigen::Index>(i)] = dynamics::ControlAt(s.u_prev, in_[i]);
   for (size_t j = 0; j < out_.size(); ++j)
     y_[static_cast<Eigen::Index>(j)] = s.readings.value[static_cast<size_t>(out_[j])];
   const bool nav_ok = s.nav.v_W.allFinite() && s.nav.q_WB.coeffs().allFinite();

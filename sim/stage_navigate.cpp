@@ -10,10 +10,6 @@
 namespace helisim::sim {
 namespace {
 
-double ControlValue(const dynamics::Controls& u, int i) {
-  return i == 0 ? u.col : i == 1 ? u.lat : i == 2 ? u.lon : u.ped;
-}
-
 int ChannelOf(const std::string& name) {
   const auto c = sensors::ParseChannel(name);
   if (!c) throw SetupError("FDI model output '" + name + "' is not a sensor channel of the simulator");
@@ -47,7 +43,7 @@ void NavigateStage::Run(TickSignals& s, RunRecorder& rec) {
   sensors::Readings rd = s.readings;
   if (stand_in_) {
     for (size_t i = 0; i < stand_in_in_.size(); ++i)
-      su_[static_cast<Eigen::Index>(i)] = ControlValue(s.u_prev, stand_in_in_[i]);
+      su_[static_cast<Eigen::Index>(i)] = dynamics::ControlAt(s.u_prev, stand_in_in_[i]);
     for (size_t j = 0; j < stand_in_out_.size(); ++j)
       sy_[static_cast<Eigen::Index>(j)] = s.readings.value[static_cast<size_t>(stand_in_out_[j])];
     if (stand_in_->Step(su_, sy_) == fdi::StepStatus::kOk) {  // a non-finite sample is skipped

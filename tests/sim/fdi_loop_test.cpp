@@ -137,10 +137,11 @@ TEST(FdiLoop, FalseAlarmsOnOtherSeedsWithinTheCalibratedRate) {
   EXPECT_LE(alarms, 4) << "expected about " << expected << " false alarms in " << hours << " h";
 }
 
-// Reconfiguration: the roll gyro sticks at zero with the helicopter on its navigation filter. Without
-// reconfiguration it rolls past its safety limit; with it the filter takes the generalized
-// observer's estimate of gyro_x once the FDI declares the sensor, and the flight goes on.
-TEST(FdiLoop, ReconfigurationFliesThroughAStuckRollGyro) {
+// Reconfiguration: the roll gyro drifts by 0.2 rad/s (scenarios/examples/reconfiguration.yaml) with
+// the helicopter on its navigation filter. Without reconfiguration it rolls past its safety limit;
+// with it the filter takes the generalized observer's estimate of gyro_x once the FDI declares the
+// sensor, and the flight goes on.
+TEST(FdiLoop, ReconfigurationFliesThroughADriftingRollGyro) {
   const std::string path = kSrc + "/scenarios/examples/reconfiguration.yaml";
   const Scenario with = LoadScenario(path);
   ASSERT_TRUE(with.fdi.reconfigure);

@@ -9,13 +9,16 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "sim/scenario.h"
 
 namespace helisim::sim::test_util {
 
 inline const std::string kSrc = HELISIM_SOURCE_DIR;
 inline std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("helisim_fdi_loop_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("helisim_fdi_loop_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 /// 60 s hover with one 3211 per channel (the pedal one at 40-42.8 s), moderate turbulence.

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "sensors/measurement.h"
@@ -32,7 +34,8 @@ double MaxAbsFrom(const std::vector<double>& v, size_t from, double offset = 0.0
 }
 
 std::string ErrorOf(const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / "helisim_loop_bad.yaml").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("helisim_loop_bad_" + std::to_string(::getpid()) + ".yaml")).string();
   std::ofstream(path) << text;
   try {
     LoadScenario(path);

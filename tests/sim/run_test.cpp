@@ -11,6 +11,8 @@
 #include <random>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "sensors/rng.h"
@@ -118,7 +120,9 @@ TEST(Run, TicksAreReachedExactlyAndCounted) {
 }
 
 TEST(CsvLog, FloatsReadBackBitIdentical) {
-  const std::string path = (std::filesystem::temp_directory_path() / "helisim_csv_roundtrip.csv").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("helisim_csv_roundtrip_" + std::to_string(::getpid()) + ".csv"))
+          .string();
   helisim::Rng rng(7);
   std::vector<std::vector<double>> rows;
   {

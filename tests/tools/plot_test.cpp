@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -21,7 +22,7 @@ const cv::Vec3b kBlue(178, 114, 0), kVermillion(0, 94, 213), kGreen(115, 158, 0)
     kOrange(0, 159, 230), kSky(233, 180, 86);
 
 fs::path TempPng(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "helisim_plot_test";
+  const fs::path dir = fs::temp_directory_path() / ("helisim_plot_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir / name;
 }
