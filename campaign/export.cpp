@@ -8,12 +8,12 @@
 #include <map>
 #include <sstream>
 
-#include <hdf5.h>
-
+#include "campaign/hdf5_api.h"
 #include "campaign/runner.h"
 #include "common/controls.h"
 #include "common/csv.h"
 #include "common/format.h"
+#include "common/module.h"
 #include "sensors/measurement.h"
 #include "sim/errors.h"
 #include "sim/log_schema.h"
@@ -122,85 +122,17 @@ void TrainingCsvWriter::Discard() {
 
 namespace {
 
+// the HDF5 calls go through the lazily loaded module (campaign/hdf5_api.h)
 struct H5File {
-  hid_t id = -1;
+  int64_t id = -1;
   ~H5File() {
-    if (id >= 0) H5Fclose(id);
+    if (id >= 0) Hdf5().close_file(id);
   }
 };
 
-void Check(herr_t e, const std::string& what) {
-  if (e < 0) throw sim::OutputError("HDF5: " + what);
-}
-
-hid_t Create(hid_t file, const char* name, hid_t type, const std::vector<hsize_t>& dims, bool chunk) {
-  hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-  hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
-  bool positive = true;
-  for (hsize_t d : dims) positive = positive && d > 0;
-  if (chunk && positive) {
-    std::vector<hsize_t> c = dims;
-    c[0] = 1;
-    H5Pset_chunk(plist, static_cast<int>(c.size()), c.data());
-    H5Pset_deflate(plist, 1);
-  }
-  hid_t ds = H5Dcreate2(file, name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
-  H5Pclose(plist);
-  H5Sclose(space);
-  if (ds < 0) throw sim::OutputError(std::string("HDF5: cannot create dataset ") + name);
-  return ds;
-}
-
-void WriteStrings(hid_t file, const char* name, const std::vector<std::string>& v) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, H5T_VARIABLE);
-  H5Tset_cset(type, H5T_CSET_UTF8);
-  hid_t ds = Create(file, name, type, {static_cast<hsize_t>(v.size())}, false);
-  std::vector<const char*> p;
-  for (const auto& s : v) p.push_back(s.c_str());
-  if (!v.empty()) Check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), name);
-  H5Dclose(ds);
-  H5Tclose(type);
-}
-
 template <class T>
-void Write1(hid_t file, const char* name, hid_t type, const std::vector<T>& v) {
-  hid_t ds = Create(file, name, type, {static_cast<hsize_t>(v.size())}, false);
-  if (!v.empty()) Check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name);
-  H5Dclose(ds);
-}
-
-/// Writes slab [run, :, :] of a 3-D (or 2-D) dataset.
-void WriteSlab(hid_t ds, hid_t type, hsize_t run, const std::vector<hsize_t>& dims, const void* data) {
-  hid_t space = H5Dget_space(ds);
-  std::vector<hsize_t> start(dims.size(), 0), count = dims;
-  start[0] = run;
-  count[0] = 1;
-  H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
-  hid_t mem = H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr);
-  const herr_t e = H5Dwrite(ds, type, mem, space, H5P_DEFAULT, data);
-  H5Sclose(mem);
-  H5Sclose(space);
-  Check(e, "write");
-}
-
-void AttrString(hid_t obj, const char* name, const std::string& value) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size() + 1);
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, type, value.c_str());
-  H5Aclose(a);
-  H5Sclose(space);
-  H5Tclose(type);
-}
-
-void AttrDouble(hid_t obj, const char* name, double value) {
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, H5T_NATIVE_DOUBLE, &value);
-  H5Aclose(a);
-  H5Sclose(space);
+void Write1(int64_t file, const char* name, H5Type type, const std::vector<T>& v) {
+  Hdf5().write_1d(file, name, type, v.data(), v.size());
 }
 
 // The text of a run's training CSV, read whole (records through common::CsvReader); false if the
@@ -233,8 +165,8 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
     while (std::getline(in, line))
       if (!line.empty()) meta.push_back(ParseRunRow(c, line));
   }
-  const hsize_t R = meta.size();
-  hsize_t S = 0;
+  const uint64_t R = meta.size();
+  uint64_t S = 0;
   std::vector<std::string> header;
   double dt = 0.0;
   std::string text;
@@ -244,7 +176,7 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
     common::CsvReader reader(text);
     if (!reader.Next(&fields)) fields.assign(1, "");
     if (header.empty()) header = fields;
-    hsize_t n = 0;
+    uint64_t n = 0;
     while (reader.Next(&fields)) {
       if (n == 1 && dt == 0.0) dt = std::stod(fields[0]);
       ++n;
@@ -269,20 +201,20 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
       sens_idx.push_back(static_cast<int>(i));
     }
   }
-  const hsize_t C = sens_idx.size(), G = fresh_idx.size(), Q = res_idx.size(), U = in_idx.size();
+  const uint64_t C = sens_idx.size(), G = fresh_idx.size(), Q = res_idx.size(), U = in_idx.size();
 
   const std::string path = tdir + "/training.h5";
   const std::string tmp = path + ".part";
   H5File f;
-  f.id = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f.id < 0) throw sim::OutputError(tmp + ": cannot create the HDF5 file");
-  AttrString(f.id, "campaign", c.name);
-  AttrDouble(f.id, "format_version", 1.0);
-  AttrDouble(f.id, "control_rate", dt > 0 ? 1.0 / dt : 0.0);
+  const Hdf5Api& h5 = Hdf5();
+  f.id = h5.create_file(tmp);
+  h5.attr_string(f.id, "campaign", c.name);
+  h5.attr_double(f.id, "format_version", 1.0);
+  h5.attr_double(f.id, "control_rate", dt > 0 ? 1.0 / dt : 0.0);
   {
     std::vector<double> t(S);
-    for (hsize_t k = 0; k < S; ++k) t[k] = static_cast<double>(k) * dt;
-    Write1(f.id, "time", H5T_NATIVE_DOUBLE, t);
+    for (uint64_t k = 0; k < S; ++k) t[k] = static_cast<double>(k) * dt;
+    Write1(f.id, "time", H5Type::kNativeF64, t);
   }
   std::vector<std::string> in_names, sens_names, sens_units;
   for (int i : in_idx) in_names.push_back(header[static_cast<size_t>(i)]);
@@ -295,12 +227,12 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
       if (all_names[k] == sens_names.back()) unit = all_units[k];
     sens_units.push_back(unit);
   }
-  WriteStrings(f.id, "input_names", in_names);
-  WriteStrings(f.id, "input_units", std::vector<std::string>(in_names.size(), "rad"));
-  WriteStrings(f.id, "sensor_names", sens_names);
-  WriteStrings(f.id, "sensor_units", sens_units);
-  WriteStrings(f.id, "fresh_names", fresh_names);
-  WriteStrings(f.id, "residual_names", res_names);
+  h5.write_strings(f.id, "input_names", in_names);
+  h5.write_strings(f.id, "input_units", std::vector<std::string>(in_names.size(), "rad"));
+  h5.write_strings(f.id, "sensor_names", sens_names);
+  h5.write_strings(f.id, "sensor_units", sens_units);
+  h5.write_strings(f.id, "fresh_names", fresh_names);
+  h5.write_strings(f.id, "residual_names", res_names);
   {
     std::vector<long long> run;
     std::vector<unsigned long long> seed;
@@ -315,28 +247,28 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
       ch.push_back(m.fault_channel);
       status.push_back(m.status);
     }
-    Write1(f.id, "run", H5T_NATIVE_LLONG, run);
-    Write1(f.id, "seed", H5T_NATIVE_ULLONG, seed);
-    Write1(f.id, "detection_time_s", H5T_NATIVE_DOUBLE, det);
-    WriteStrings(f.id, "method", method);
-    WriteStrings(f.id, "case", cas);
-    WriteStrings(f.id, "fault_channel", ch);
-    WriteStrings(f.id, "status", status);
+    Write1(f.id, "run", H5Type::kNativeI64, run);
+    Write1(f.id, "seed", H5Type::kNativeU64, seed);
+    Write1(f.id, "detection_time_s", H5Type::kNativeF64, det);
+    h5.write_strings(f.id, "method", method);
+    h5.write_strings(f.id, "case", cas);
+    h5.write_strings(f.id, "fault_channel", ch);
+    h5.write_strings(f.id, "status", status);
   }
-  hid_t d_in = Create(f.id, "inputs", H5T_IEEE_F64LE, {R, S, U}, true);
-  hid_t d_s = Create(f.id, "sensors", H5T_IEEE_F64LE, {R, S, C}, true);
-  hid_t d_f = Create(f.id, "fresh", H5T_STD_U8LE, {R, S, G}, true);
-  hid_t d_l = Create(f.id, "labels", H5T_STD_U8LE, {R, S, C}, true);
-  hid_t d_m = Create(f.id, "mask", H5T_STD_U8LE, {R, S}, true);
-  hid_t d_r = Q > 0 ? Create(f.id, "residuals", H5T_IEEE_F64LE, {R, S, Q}, true) : -1;
-  AttrString(d_s, "units", "see sensor_units");
-  AttrString(d_l, "meaning", "1 where a fault is active on the channel (sensor_names order)");
-  AttrString(d_m, "meaning", "1 where the sample exists; 0 after a run ended early or for a run without data");
+  const int64_t d_in = h5.create_dataset(f.id, "inputs", H5Type::kFileF64, {R, S, U}, true);
+  const int64_t d_s = h5.create_dataset(f.id, "sensors", H5Type::kFileF64, {R, S, C}, true);
+  const int64_t d_f = h5.create_dataset(f.id, "fresh", H5Type::kFileU8, {R, S, G}, true);
+  const int64_t d_l = h5.create_dataset(f.id, "labels", H5Type::kFileU8, {R, S, C}, true);
+  const int64_t d_m = h5.create_dataset(f.id, "mask", H5Type::kFileU8, {R, S}, true);
+  const int64_t d_r = Q > 0 ? h5.create_dataset(f.id, "residuals", H5Type::kFileF64, {R, S, Q}, true) : -1;
+  h5.attr_string(d_s, "units", "see sensor_units");
+  h5.attr_string(d_l, "meaning", "1 where a fault is active on the channel (sensor_names order)");
+  h5.attr_string(d_m, "meaning", "1 where the sample exists; 0 after a run ended early or for a run without data");
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> vin(S * U), vs(S * C), vr(S * Q);
   std::vector<uint8_t> vf(S * G), vl(S * C), vm(S);
-  for (hsize_t r = 0; r < R; ++r) {
+  for (uint64_t r = 0; r < R; ++r) {
     std::fill(vin.begin(), vin.end(), nan);
     std::fill(vs.begin(), vs.end(), nan);
     std::fill(vr.begin(), vr.end(), nan);
@@ -348,38 +280,44 @@ std::string BuildTrainingHdf5(const Campaign& c, const std::string& out_dir, con
       if (!reader.Next(&fields)) fields.assign(1, "");
       if (fields != header)
         throw sim::OutputError(RunCsv(tdir, meta[r].run) + ": its columns differ from the other runs'");
-      hsize_t k = 0;
+      uint64_t k = 0;
       std::vector<double> row(header.size());
       while (k < S && reader.Next(&fields)) {
         for (size_t j = 0; j < header.size(); ++j)
           row[j] = j < fields.size() ? std::strtod(fields[j].c_str(), nullptr) : 0.0;
-        for (hsize_t j = 0; j < U; ++j) vin[k * U + j] = row[static_cast<size_t>(in_idx[j])];
-        for (hsize_t j = 0; j < C; ++j) {
+        for (uint64_t j = 0; j < U; ++j) vin[k * U + j] = row[static_cast<size_t>(in_idx[j])];
+        for (uint64_t j = 0; j < C; ++j) {
           vs[k * C + j] = row[static_cast<size_t>(sens_idx[j])];
           vl[k * C + j] = static_cast<uint8_t>(row[static_cast<size_t>(label_idx[j])] != 0.0);
         }
-        for (hsize_t j = 0; j < G; ++j)
+        for (uint64_t j = 0; j < G; ++j)
           vf[k * G + j] = static_cast<uint8_t>(row[static_cast<size_t>(fresh_idx[j])] != 0.0);
-        for (hsize_t j = 0; j < Q; ++j) vr[k * Q + j] = row[static_cast<size_t>(res_idx[j])];
+        for (uint64_t j = 0; j < Q; ++j) vr[k * Q + j] = row[static_cast<size_t>(res_idx[j])];
         vm[k] = 1;
         ++k;
       }
     }
-    WriteSlab(d_in, H5T_NATIVE_DOUBLE, r, {R, S, U}, vin.data());
-    WriteSlab(d_s, H5T_NATIVE_DOUBLE, r, {R, S, C}, vs.data());
-    WriteSlab(d_f, H5T_NATIVE_UINT8, r, {R, S, G}, vf.data());
-    WriteSlab(d_l, H5T_NATIVE_UINT8, r, {R, S, C}, vl.data());
-    WriteSlab(d_m, H5T_NATIVE_UINT8, r, {R, S}, vm.data());
-    if (d_r >= 0) WriteSlab(d_r, H5T_NATIVE_DOUBLE, r, {R, S, Q}, vr.data());
+    h5.write_slab(d_in, H5Type::kNativeF64, r, {R, S, U}, vin.data());
+    h5.write_slab(d_s, H5Type::kNativeF64, r, {R, S, C}, vs.data());
+    h5.write_slab(d_f, H5Type::kNativeU8, r, {R, S, G}, vf.data());
+    h5.write_slab(d_l, H5Type::kNativeU8, r, {R, S, C}, vl.data());
+    h5.write_slab(d_m, H5Type::kNativeU8, r, {R, S}, vm.data());
+    if (d_r >= 0) h5.write_slab(d_r, H5Type::kNativeF64, r, {R, S, Q}, vr.data());
   }
-  for (hid_t d : {d_in, d_s, d_f, d_l, d_m, d_r})
-    if (d >= 0) H5Dclose(d);
-  H5Fclose(f.id);
+  for (int64_t d : {d_in, d_s, d_f, d_l, d_m, d_r})
+    if (d >= 0) h5.close_dataset(d);
+  h5.close_file(f.id);
   f.id = -1;
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) throw sim::OutputError(path + ": cannot rename: " + ec.message());
   return path;
+}
+
+const Hdf5Api& Hdf5() {
+  using ApiFn = const Hdf5Api* (*)();
+  static const Hdf5Api* api = reinterpret_cast<ApiFn>(common::ModuleSymbol("hdf5", "helisim_hdf5_api"))();
+  return *api;
 }
 
 }  // namespace helisim::campaign

@@ -22,4 +22,13 @@ if(NOT HELISIM_FDI_ONLY)
   add_library(helisim::common_yaml ALIAS helisim_common_yaml)
   install(TARGETS helisim_common_yaml EXPORT helisimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(FILES yaml.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/helisim/common)
+
+  # the loader of the optional shared modules (the PNG renderer, the HDF5 writer): not installed,
+  # flight software has no use for it
+  add_library(helisim_module STATIC module.cpp)
+  target_include_directories(helisim_module PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(helisim_module PUBLIC helisim_common ${CMAKE_DL_LIBS})
+  target_compile_options(helisim_module PRIVATE ${HELISIM_WARNINGS})
+  # where the test programs find the modules in the build tree
+  target_compile_definitions(helisim_module PRIVATE HELISIM_MODULE_BUILD_DIR="${PROJECT_BINARY_DIR}/tools")
 endif()

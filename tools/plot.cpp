@@ -1,4 +1,5 @@
-// Offscreen PNG plots with OpenCV (core, imgproc, imgcodecs; Hershey fonts).
+// Offscreen PNG plots with OpenCV (core, imgproc, imgcodecs; Hershey fonts). Built as the shared
+// module libhelisim_plot_png.so, loaded by tools/plot_loader.cpp only when a plot is drawn.
 //
 // Layout of one panel (pixels): [rotated y label | y tick labels | plot area | right margin], the
 // title above the plot area, x tick labels and the x label below. The left margin is the same for
@@ -809,13 +810,23 @@ std::vector<uint8_t> Render(const Figure& fig) {
 
 }  // namespace
 
-void SavePng(const Figure& figure, const std::string& path) {
-  const std::vector<uint8_t> png = Render(figure);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw PlotError("plot: cannot open '" + path + "' for writing");
-  out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-  out.close();
-  if (!out) throw PlotError("plot: writing '" + path + "' failed");
-}
-
 }  // namespace helisim::plot
+
+// The module's one entry point (tools/plot_loader.cpp calls it through common::ModuleSymbol):
+// renders `figure` and writes it to `path`; false with the reason in `error` on failure.
+extern "C" bool helisim_plot_save_png(const helisim::plot::Figure* figure, const std::string* path,
+                                      std::string* error) {
+  using helisim::plot::PlotError;
+  try {
+    const std::vector<uint8_t> png = helisim::plot::Render(*figure);
+    std::ofstream out(*path, std::ios::binary | std::ios::trunc);
+    if (!out) throw PlotError("plot: cannot open '" + *path + "' for writing");
+    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    out.close();
+    if (!out) throw PlotError("plot: writing '" + *path + "' failed");
+    return true;
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return false;
+  }
+}
