@@ -1,11 +1,14 @@
 // helisim run / check / bench
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "common/file.h"
 #include "common/format.h"
@@ -105,39 +108,70 @@ int DoCheck(const std::string& path) {
 
 int DoBench(const RunArgs& a, int repeat) {
   const sim::Scenario sc = sim::LoadScenario(a.scenario, OverridesOf(a));
+  // profiled runs: the real-time factor reported is the median run's, and so are the stage times
+  // printed with it; the spread is over all the runs
   sim::RunOptions opt;
   opt.profile = true;
-  double best_rtf = 0.0;
-  sim::RunResult last;
-  for (int i = 0; i < repeat; ++i) {
-    last = sim::Run(sc, opt);
-    best_rtf = std::max(best_rtf, last.real_time_factor());
-  }
-  // unprofiled run for the headline figure (the timers themselves cost a little)
-  sim::RunOptions plain;
-  double best_plain = 0.0;
-  for (int i = 0; i < repeat; ++i) best_plain = std::max(best_plain, sim::Run(sc, plain).real_time_factor());
-
-  const double ticks = static_cast<double>(std::max(1L, last.ticks));
-  std::printf("scenario %s: %.1f s of flight, %ld ticks, status %s\n", a.scenario.c_str(), last.duration_flown,
-              last.ticks, sim::RunStatusName(last.status).c_str());
-  std::printf("real-time factor: %.0f x (best of %d, no log, no plots, one core)\n", best_plain, repeat);
-  std::printf("integrator %s: %.2f steps/tick, %.2f rhs evals/tick, %.3f error-test failures/tick\n",
-              sim::IntegratorMethodName(sc.integrator.method).c_str(), last.integrator.steps / ticks,
-              last.integrator.rhs_evals / ticks, last.integrator.error_test_failures / ticks);
-  const auto& st = last.stage;
-  const double total = st.sensors + st.navigation + st.fdi + st.control + st.wind + st.integrate + st.log + st.other;
-  auto line = [&](const char* name, double s) {
-    std::printf("  %-10s %8.3f us/tick  %5.1f %%\n", name, 1e6 * s / ticks, total > 0 ? 100.0 * s / total : 0.0);
+  // the process's CPU time per run too: on a shared machine the wall clock also counts the time
+  // the process waited for a core, the CPU time does not
+  const auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
   };
-  std::printf("per tick (profiled run, %.0f x real time):\n", best_rtf);
-  line("sensors", st.sensors);
-  line("navigation", st.navigation);
-  if (last.fdi) line("fdi", st.fdi);
-  line("control", st.control);
-  line("wind", st.wind);
-  line("integrate", st.integrate);
-  line("other", st.other);
+  std::vector<sim::RunResult> runs;
+  std::vector<double> cpu_rtf;
+  for (int i = 0; i < repeat; ++i) {
+    const double c0 = cpu_now();
+    runs.push_back(sim::Run(sc, opt));
+    cpu_rtf.push_back(runs.back().duration_flown / std::max(1e-9, cpu_now() - c0));
+  }
+  std::sort(cpu_rtf.begin(), cpu_rtf.end());
+  std::vector<size_t> order(runs.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](size_t x, size_t y) { return runs[x].real_time_factor() < runs[y].real_time_factor(); });
+  const sim::RunResult& med = runs[order[order.size() / 2]];
+  // unprofiled runs (the timers themselves cost a little)
+  sim::RunOptions plain;
+  std::vector<double> plain_rtf;
+  for (int i = 0; i < repeat; ++i) plain_rtf.push_back(sim::Run(sc, plain).real_time_factor());
+  std::sort(plain_rtf.begin(), plain_rtf.end());
+
+  const double ticks = static_cast<double>(std::max(1L, med.ticks));
+  std::printf("scenario %s: %.1f s of flight, %ld ticks, status %s\n", a.scenario.c_str(), med.duration_flown,
+              med.ticks, sim::RunStatusName(med.status).c_str());
+  std::printf("real-time factor: %.0f x (median of %d profiled runs, range %.0f-%.0f; no log, no plots, one core)\n",
+              med.real_time_factor(), repeat, runs[order.front()].real_time_factor(),
+              runs[order.back()].real_time_factor());
+  std::printf("without the stage timers: %.0f x (median of %d, range %.0f-%.0f)\n", plain_rtf[plain_rtf.size() / 2],
+              repeat, plain_rtf.front(), plain_rtf.back());
+  std::printf("on CPU time (profiled runs, set-up included): %.0f x (median of %d, range %.0f-%.0f)\n",
+              cpu_rtf[cpu_rtf.size() / 2], repeat, cpu_rtf.front(), cpu_rtf.back());
+  std::printf("integrator %s: %.2f steps/tick, %.2f rhs evals/tick, %.3f error-test failures/tick\n",
+              sim::IntegratorMethodName(sc.integrator.method).c_str(), med.integrator.steps / ticks,
+              med.integrator.rhs_evals / ticks, med.integrator.error_test_failures / ticks);
+  const auto& st = med.stage;
+  const double total = st.sensors + st.navigation + st.fdi + st.control + st.wind + st.integrate + st.log + st.other;
+  auto line = [&](const char* name, double sim::StageTimes::*field) {
+    double lo = 1e300, hi = 0.0;
+    for (const auto& r : runs) {
+      lo = std::min(lo, r.stage.*field / std::max(1L, r.ticks));
+      hi = std::max(hi, r.stage.*field / std::max(1L, r.ticks));
+    }
+    const double s = st.*field;
+    std::printf("  %-10s %8.3f us/tick  %5.1f %%   (runs: %.3f-%.3f)\n", name, 1e6 * s / ticks,
+                total > 0 ? 100.0 * s / total : 0.0, 1e6 * lo, 1e6 * hi);
+  };
+  std::printf("per tick, the median run (%.0f x real time):\n", med.real_time_factor());
+  line("sensors", &sim::StageTimes::sensors);
+  line("navigation", &sim::StageTimes::navigation);
+  if (med.fdi) line("fdi", &sim::StageTimes::fdi);
+  line("control", &sim::StageTimes::control);
+  line("wind", &sim::StageTimes::wind);
+  line("integrate", &sim::StageTimes::integrate);
+  line("other", &sim::StageTimes::other);
+  const sim::RunResult& last = med;
   // cost of one right-hand side evaluation
   dynamics::State xdot;
   const int n_eval = 200000;
@@ -169,12 +203,12 @@ void RegisterRun(CLI::App& app, int& exit_code) {
   run->callback([args, &exit_code] { exit_code = DoRun(*args); });
 
   auto bench_args = std::make_shared<RunArgs>();
-  auto repeat = std::make_shared<int>(3);
+  auto repeat = std::make_shared<int>(5);
   CLI::App* bench = app.add_subcommand("bench", "Measure the real-time factor and where the time goes (no outputs)");
   bench->add_option("scenario", bench_args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   bench->add_option("--seed", bench_args->seed, "Master seed")->check(CLI::NonNegativeNumber);
   bench->add_option("--duration", bench_args->duration, "Seconds of flight")->check(CLI::PositiveNumber);
-  bench->add_option("--repeat", *repeat, "Runs to take the best of")->check(CLI::Range(1, 100));
+  bench->add_option("--repeat", *repeat, "Runs to take the median of")->check(CLI::Range(1, 100));
   bench->callback([bench_args, repeat, &exit_code] { exit_code = DoBench(*bench_args, *repeat); });
 }
 
