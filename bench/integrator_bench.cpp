@@ -76,6 +76,8 @@ void Fly(benchmark::State& state, IntegratorMethod method, const char* table, do
 
 }  // namespace
 
+BENCHMARK_CAPTURE(Fly, dopri5_1e - 4, IntegratorMethod::kDopri5, "", 1e-4, 0.005)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Fly, dopri5_1e - 6, IntegratorMethod::kDopri5, "", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Fly, erk_bs32_1e - 6, IntegratorMethod::kArkodeErk, "", 1e-6, 0.005)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Fly, erk_bs32_1e - 4, IntegratorMethod::kArkodeErk, "", 1e-4, 0.005)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Fly, erk_dp54_1e - 6, IntegratorMethod::kArkodeErk, "ARKODE_DORMAND_PRINCE_7_4_5", 1e-6, 0.005)

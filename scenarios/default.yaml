@@ -13,7 +13,7 @@ initial:
   altitude: 20           # m above the ground
   heading_deg: 0
 integrator:
-  method: arkode_erk     # see docs/model.md "Integrator choice" for the measurement behind this
+  method: dopri5         # see docs/model.md "Integrator choice" for the measurement behind this
   rtol: 1.0e-4          # Dormand-Prince 5(4): one step per tick, see docs/model.md
   atol: 1.0e-6
 wind:

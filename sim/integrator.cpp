@@ -22,8 +22,11 @@ struct MethodName {
   const char* name;
 };
 constexpr MethodName kMethodNames[] = {
-    {IntegratorMethod::kArkodeErk, "arkode_erk"},   {IntegratorMethod::kArkodeErkFixed, "arkode_erk_fixed"},
-    {IntegratorMethod::kArkodeDirk, "arkode_dirk"}, {IntegratorMethod::kCvodeBdf, "cvode_bdf"},
+    {IntegratorMethod::kDopri5, "dopri5"},
+    {IntegratorMethod::kArkodeErk, "arkode_erk"},
+    {IntegratorMethod::kArkodeErkFixed, "arkode_erk_fixed"},
+    {IntegratorMethod::kArkodeDirk, "arkode_dirk"},
+    {IntegratorMethod::kCvodeBdf, "cvode_bdf"},
     {IntegratorMethod::kCvodeAdams, "cvode_adams"},
 };
 
@@ -51,6 +54,251 @@ void ErrHandler(int /*code*/, const char* module, const char* function, char* ms
 void Check(int flag, const char* what) {
   if (flag < 0) throw IntegratorError(std::string("SUNDIALS: ") + what + " failed (flag " + std::to_string(flag) + ")");
 }
+
+// ---- the built-in Dormand-Prince 5(4) ---------------------------------------------------------
+// Explicit embedded Runge-Kutta pair of Dormand & Prince (1980), the table ARKODE's
+// ARKODE_DORMAND_PRINCE_7_4_5 holds, advanced with the 5th-order solution (local extrapolation),
+// first-same-as-last within a tick. Error control as SUNDIALS': weighted RMS norm of the embedded
+// error estimate with weights 1 / (rtol |y_n| + atol) at the step's start; a step is accepted when
+// the norm is <= 1. Step-size controller: h_new = h min(5, max(0.2, 0.9 err^(-1/5))) (no growth
+// after a rejection). Roots: the root functions are evaluated at the start and at the end of every
+// step; a sign change is located on the step's cubic Hermite interpolant (Illinois regula falsi)
+// to 1e-12 s and reported with the interpolated state there; the integration goes on from the end
+// of the step (the right-hand side is continuous across the root).
+namespace dp {
+constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+constexpr double a21 = 1.0 / 5;
+constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176, a65 = -5103.0 / 18656;
+constexpr double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192, a75 = -2187.0 / 6784, a76 = 11.0 / 84;
+// error coefficients: 5th-order weights minus 4th-order weights
+constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200, e6 = 22.0 / 525,
+                 e7 = -1.0 / 40;
+}  // namespace dp
+
+class Dopri5 {
+ public:
+  Dopri5(OdeSystem* system, const IntegratorOptions& o)
+      : sys_(system), o_(o), n_(system->size()), nroots_(system->NumRoots()) {
+    for (auto* v : {&y_, &y1_, &k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &tmp_})
+      v->assign(static_cast<size_t>(n_), 0.0);
+    g0_.assign(static_cast<size_t>(nroots_), 0.0);
+    g1_.assign(static_cast<size_t>(nroots_), 0.0);
+    gm_.assign(static_cast<size_t>(nroots_), 0.0);
+  }
+
+  void Restart(double t0, const double* x0) {
+    std::memcpy(y_.data(), x0, sizeof(double) * static_cast<size_t>(n_));
+    t_ = t0;
+    have_f0_ = false;  // the inputs changed: f(t0, y0) is new
+    if (nroots_ > 0) {
+      sys_->Roots(t_, y_.data(), g0_.data());
+      ++nge_;
+    }
+  }
+
+  // Advances to exactly t_out; roots found on the way are appended to `result`. Returns 0, or a
+  // negative flag with `why` set.
+  int AdvanceTo(double t_out, double* x, AdvanceResult* result, std::string* why) {
+    if (!have_f0_) {
+      if (const int f = Eval(t_, y_.data(), k1_.data()); f != 0)
+        return Fail(f, "the right-hand side failed at the start", why);
+      have_f0_ = true;
+    }
+    if (!(h_ > 0.0)) h_ = InitialStep(t_out);
+    long steps_here = 0;
+    int consecutive_failures = 0;
+    while (t_ < t_out) {
+      if (++steps_here > o_.max_steps_per_tick) return Fail(-1, "too many steps in one tick", why);
+      const double span = t_out - t_;
+      double h = h_;
+      bool last = false;
+      if (h >= span * (1.0 - 1e-10)) {
+        h = span;
+        last = true;
+      }
+      if (h < 1e-14 * std::max(1.0, std::abs(t_)))
+        return Fail(-3, "the step size fell below the time's resolution", why);
+      double err = 0.0;
+      const int flag = Step(h, &err);
+      if (flag < 0) return Fail(flag, "the right-hand side failed (unrecoverable)", why);
+      if (flag > 0 || !(err <= 1.0)) {
+        // rejected: a recoverable right-hand-side failure or the error test
+        ++netf_;
+        if (++consecutive_failures > 50) return Fail(-4, "repeated error-test failures", why);
+        h_ = flag > 0 || !std::isfinite(err) ? 0.25 * h : h * std::max(0.2, 0.9 * std::pow(err, -0.2));
+        continue;
+      }
+      ++nst_;
+      const double fac = err > 0.0 ? std::min(5.0, std::max(0.2, 0.9 * std::pow(err, -0.2))) : 5.0;
+      const double h_next = h * (consecutive_failures > 0 ? std::min(1.0, fac) : fac);
+      consecutive_failures = 0;
+      const double t1 = last ? t_out : t_ + h;
+      if (nroots_ > 0) FindRoots(t1, h, result);
+      t_ = t1;
+      y_.swap(y1_);
+      k1_.swap(k7_);  // first same as last
+      // a step cut short by the tick does not shrink the next one
+      h_ = (last && h < h_ && h_next >= h) ? std::max(h_, h_next) : h_next;
+    }
+    std::memcpy(x, y_.data(), sizeof(double) * static_cast<size_t>(n_));
+    return 0;
+  }
+
+  long steps() const { return nst_; }
+  long rhs_evals() const { return nfe_; }
+  long error_test_failures() const { return netf_; }
+
+ private:
+  int Eval(double t, const double* y, double* f) {
+    ++nfe_;
+    return sys_->Rhs(t, y, f);
+  }
+
+  int Fail(int flag, const char* what, std::string* why) {
+    *why = std::string("dopri5: ") + what + " at t = " + std::to_string(t_) + " s";
+    return flag < 0 ? flag : -1;
+  }
+
+  // Hairer, Norsett & Wanner's starting step, bounded by the interval
+  double InitialStep(double t_out) {
+    const double span = t_out - t_;
+    double d0 = 0.0, d1 = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const double w = o_.rtol * std::abs(y_[i]) + o_.atol;
+      d0 += (y_[i] / w) * (y_[i] / w);
+      d1 += (k1_[i] / w) * (k1_[i] / w);
+    }
+    d0 = std::sqrt(d0 / n_);
+    d1 = std::sqrt(d1 / n_);
+    double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+    h0 = std::min(h0, span);
+    for (int i = 0; i < n_; ++i) tmp_[i] = y_[i] + h0 * k1_[i];
+    if (Eval(t_ + h0, tmp_.data(), k2_.data()) != 0) return std::min(1e-6, span);
+    double d2 = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const double w = o_.rtol * std::abs(y_[i]) + o_.atol;
+      d2 += ((k2_[i] - k1_[i]) / w) * ((k2_[i] - k1_[i]) / w);
+    }
+    d2 = std::sqrt(d2 / n_) / h0;
+    const double dm = std::max(d1, d2);
+    const double h1 = dm <= 1e-15 ? std::max(1e-6, 1e-3 * h0) : std::pow(0.01 / dm, 0.2);
+    return std::min({100.0 * h0, h1, span});
+  }
+
+  // one trial step of size h from (t_, y_, k1_): y1_ and k7_ = f(t + h, y1_); the error norm in *err
+  int Step(double h, double* err) {
+    using namespace dp;
+    const int n = n_;
+    const double t = t_;
+    const double* y = y_.data();
+    const double* k1 = k1_.data();
+    double* k2 = k2_.data();
+    double* k3 = k3_.data();
+    double* k4 = k4_.data();
+    double* k5 = k5_.data();
+    double* k6 = k6_.data();
+    double* k7 = k7_.data();
+    double* yt = tmp_.data();
+    double* y1 = y1_.data();
+    int f;
+    for (int i = 0; i < n; ++i) yt[i] = y[i] + h * (a21 * k1[i]);
+    if ((f = Eval(t + c2 * h, yt, k2)) != 0) return f;
+    for (int i = 0; i < n; ++i) yt[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
+    if ((f = Eval(t + c3 * h, yt, k3)) != 0) return f;
+    for (int i = 0; i < n; ++i) yt[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+    if ((f = Eval(t + c4 * h, yt, k4)) != 0) return f;
+    for (int i = 0; i < n; ++i) yt[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+    if ((f = Eval(t + c5 * h, yt, k5)) != 0) return f;
+    for (int i = 0; i < n; ++i)
+      yt[i] = y[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
+    if ((f = Eval(t + h, yt, k6)) != 0) return f;
+    for (int i = 0; i < n; ++i)
+      y1[i] = y[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] + a76 * k6[i]);
+    if ((f = Eval(t + h, y1, k7)) != 0) return f;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
+      const double w = e / (o_.rtol * std::abs(y[i]) + o_.atol);
+      sum += w * w;
+    }
+    *err = std::sqrt(sum / n);
+    return 0;
+  }
+
+  // cubic Hermite interpolant of the step (t_, y_, k1_) -> (t_ + h, y1_, k7_) at fraction s
+  void Interpolate(double s, double h, double* out) const {
+    const double s2 = s * s, s3 = s2 * s;
+    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+    for (int i = 0; i < n_; ++i) out[i] = h00 * y_[i] + h10 * h * k1_[i] + h01 * y1_[i] + h11 * h * k7_[i];
+  }
+
+  void FindRoots(double t1, double h, AdvanceResult* result) {
+    sys_->Roots(t1, y1_.data(), g1_.data());
+    ++nge_;
+    // the first root function's crossing decides (the interface reports one direction per root)
+    int crossing = -1;
+    for (int r = 0; r < nroots_; ++r) {
+      if ((g0_[r] < 0.0 && g1_[r] >= 0.0) || (g0_[r] > 0.0 && g1_[r] <= 0.0)) {
+        crossing = r;
+        break;
+      }
+    }
+    if (crossing >= 0) {
+      // Illinois regula falsi on s in [0, 1] for g_crossing
+      double sa = 0.0, sb = 1.0, ga = g0_[crossing], gb = g1_[crossing];
+      int side = 0;
+      std::vector<double>& ym = tmp_;
+      const double s_tol = 1e-12 / std::max(h, 1e-300);
+      double s = 1.0;
+      for (int it = 0; it < 100 && gb != 0.0 && sb - sa > s_tol; ++it) {
+        s = (sa * gb - sb * ga) / (gb - ga);
+        if (!(s > sa && s < sb)) s = 0.5 * (sa + sb);
+        Interpolate(s, h, ym.data());
+        sys_->Roots(t_ + s * h, ym.data(), gm_.data());
+        ++nge_;
+        const double gs = gm_[crossing];
+        if (gs == 0.0) {
+          sb = s;
+          gb = 0.0;
+          break;
+        }
+        if ((gs < 0.0) == (ga < 0.0)) {
+          sa = s;
+          ga = gs;
+          if (side == -1) gb *= 0.5;
+          side = -1;
+        } else {
+          sb = s;
+          gb = gs;
+          if (side == 1) ga *= 0.5;
+          side = 1;
+        }
+      }
+      const double t_root = sb >= 1.0 ? t1 : t_ + sb * h;
+      if (sb >= 1.0)
+        ym = y1_;
+      else
+        Interpolate(sb, h, ym.data());
+      result->root_times.push_back(t_root);
+      result->root_states.emplace_back(ym.begin(), ym.end());
+      result->root_directions.push_back(g1_[crossing] > g0_[crossing] ? 1 : -1);
+    }
+    g0_.swap(g1_);
+  }
+
+  OdeSystem* sys_;
+  IntegratorOptions o_;
+  int n_, nroots_;
+  double t_ = 0.0;
+  double h_ = 0.0;  // the step the controller would try next
+  bool have_f0_ = false;
+  std::vector<double> y_, y1_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, tmp_;
+  std::vector<double> g0_, g1_, gm_;
+  long nst_ = 0, nfe_ = 0, netf_ = 0, nge_ = 0;
+};
 
 }  // namespace
 
@@ -98,6 +346,7 @@ struct Integrator::Impl {
   void* mem = nullptr;
   bool arkode = true;
   bool started = false;
+  std::unique_ptr<Dopri5> dopri;  // the built-in method (no SUNDIALS memory then)
   // Counters may or may not be zeroed by a restart: totals are kept as folded + (now - at_restart).
   long folded[3] = {0, 0, 0};
   long at_restart[3] = {0, 0, 0};
@@ -106,7 +355,11 @@ struct Integrator::Impl {
 
   void ReadCounters(long out[3]) const {
     long nfe = 0, nfi = 0, netf = 0, nst = 0;
-    if (arkode) {
+    if (dopri) {
+      nst = dopri->steps();
+      nfe = dopri->rhs_evals();
+      netf = dopri->error_test_failures();
+    } else if (arkode) {
       ARKStepGetNumSteps(mem, &nst);
       ARKStepGetNumRhsEvals(mem, &nfe, &nfi);
       ARKStepGetNumErrTestFails(mem, &netf);
@@ -141,6 +394,11 @@ Integrator::Integrator(OdeSystem* system, const IntegratorOptions& options)
   if (!(options.rtol > 0) || !(options.atol > 0)) throw IntegratorError("integrator: tolerances must be > 0");
   if (!(options.fixed_step > 0)) throw IntegratorError("integrator: fixed_step must be > 0");
   impl_->system = system;
+  if (options.method == IntegratorMethod::kDopri5) {
+    impl_->dopri = std::make_unique<Dopri5>(system, options);
+    impl_->arkode = false;
+    return;
+  }
   impl_->arkode = IsArkode(options.method);
   Check(SUNContext_Create(nullptr, &impl_->ctx), "SUNContext_Create");
   const int n = system->size();
@@ -153,6 +411,14 @@ Integrator::~Integrator() = default;
 
 void Integrator::Restart(double t0, const double* x0) {
   Impl& s = *impl_;
+  if (s.dopri) {
+    // a one-step method: only f(t0, x0) and the root functions at x0 are new; the step size stays
+    if (s.started) ++s.restarts;
+    s.started = true;
+    t_ = t0;
+    s.dopri->Restart(t0, x0);
+    return;
+  }
   const int n = s.system->size();
   std::memcpy(N_VGetArrayPointer(s.y), x0, sizeof(double) * static_cast<size_t>(n));
   t_ = t0;
@@ -177,6 +443,8 @@ void Integrator::Restart(double t0, const double* x0) {
 
   s.started = true;
   switch (options_.method) {
+    case IntegratorMethod::kDopri5:  // handled above
+      break;
     case IntegratorMethod::kArkodeErk:
     case IntegratorMethod::kArkodeErkFixed: {
       s.mem = ARKStepCreate(RhsTrampoline, nullptr, t0, s.y, s.ctx);
@@ -240,6 +508,16 @@ AdvanceResult Integrator::AdvanceTo(double t_out, double* x) {
   if (!(t_out > t_)) {
     result.ok = false;
     result.message = "AdvanceTo: t_out is not after the current time";
+    return result;
+  }
+  if (s.dopri) {
+    const int f = s.dopri->AdvanceTo(t_out, x, &result, &result.message);
+    if (f < 0) {
+      result.ok = false;
+      result.flag = f;
+      return result;
+    }
+    t_ = t_out;
     return result;
   }
   sunrealtype t_reached = t_;

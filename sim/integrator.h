@@ -1,14 +1,18 @@
 #pragma once
 /// \file
-/// A SUNDIALS wrapper that knows nothing of helicopters: it integrates x' = f(t, x) between control
-/// ticks. Inputs change only at ticks and are held between them, so every call to AdvanceTo() sets
-/// the tick as SUNDIALS' stop time: no step crosses a tick, the tick is reached exactly, and the
-/// right-hand side is smooth inside every step.
+/// An ODE integrator wrapper that knows nothing of helicopters: it integrates x' = f(t, x) between
+/// control ticks, with the built-in Dormand-Prince 5(4) (the default) or SUNDIALS (ARKODE, CVODE).
+/// Inputs change only at ticks and are held between them, so every AdvanceTo() stops at the tick:
+/// no step crosses a tick, the tick is reached exactly, and the right-hand side is smooth inside
+/// every step.
 ///
 /// After an input change the integrator must forget the old right-hand side. A one-step method
-/// (ARKODE's explicit or implicit Runge-Kutta) restarts for free: ARKStepReset keeps the step size
-/// and discards only the first-same-as-last stage. A multistep method (CVODE's BDF or Adams) loses
-/// its history and starts again at order 1 with a small step: that is the cost docs/model.md measures.
+/// restarts for free: the built-in Dormand-Prince and ARKODE's Runge-Kutta methods (ARKStepReset)
+/// keep the step size and discard only the first-same-as-last stage. The built-in method does
+/// nothing else per tick (one right-hand side and the root functions at the new start), where
+/// SUNDIALS' reset, stop time and root search cost about as much again as the right-hand sides
+/// (docs/performance.md). A multistep method (CVODE's BDF or Adams) loses its history and starts
+/// again at order 1 with a small step: that is the cost docs/model.md measures.
 
 #include <memory>
 #include <stdexcept>
@@ -33,6 +37,7 @@ class OdeSystem {
 };
 
 enum class IntegratorMethod {
+  kDopri5,          ///< built-in Dormand-Prince 5(4), adaptive step (the default: no library overhead per tick)
   kArkodeErk,       ///< ARKODE explicit RK, adaptive step (default table: Dormand-Prince 5(4))
   kArkodeErkFixed,  ///< ARKODE explicit RK, fixed step (default table: Zonneveld 4(3))
   kArkodeDirk,      ///< ARKODE diagonally implicit RK, adaptive, dense Newton
@@ -40,7 +45,7 @@ enum class IntegratorMethod {
   kCvodeAdams,      ///< CVODE Adams-Moulton, fixed-point iteration, restarted at every tick
 };
 
-/// Parses "arkode_erk", "arkode_erk_fixed", "arkode_dirk", "cvode_bdf", "cvode_adams".
+/// Parses "dopri5", "arkode_erk", "arkode_erk_fixed", "arkode_dirk", "cvode_bdf", "cvode_adams".
 /// Returns false on an unknown name.
 bool ParseIntegratorMethod(const std::string& name, IntegratorMethod* method);
 std::string IntegratorMethodName(IntegratorMethod method);
@@ -49,7 +54,7 @@ const std::vector<std::string>& IntegratorMethodNames();
 const std::vector<std::string>& ErkTableNames();
 
 struct IntegratorOptions {
-  IntegratorMethod method = IntegratorMethod::kArkodeErk;
+  IntegratorMethod method = IntegratorMethod::kDopri5;
   double rtol = 1e-4;         ///< relative tolerance (-), adaptive methods
   double atol = 1e-6;         ///< absolute tolerance (state units), adaptive methods
   double fixed_step = 0.005;  ///< s, fixed-step method (the tick is split into equal steps <= this)

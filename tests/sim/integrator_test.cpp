@@ -82,8 +82,8 @@ Outcome Fly(IntegratorMethod method, double rtol, long ticks = 200, double dt = 
 
 TEST(Integrator, EveryMethodMatchesTheExactSolutionAcrossInputChanges) {
   for (IntegratorMethod m :
-       {IntegratorMethod::kArkodeErk, IntegratorMethod::kArkodeErkFixed, IntegratorMethod::kArkodeDirk,
-        IntegratorMethod::kCvodeBdf, IntegratorMethod::kCvodeAdams}) {
+       {IntegratorMethod::kDopri5, IntegratorMethod::kArkodeErk, IntegratorMethod::kArkodeErkFixed,
+        IntegratorMethod::kArkodeDirk, IntegratorMethod::kCvodeBdf, IntegratorMethod::kCvodeAdams}) {
     const Outcome o = Fly(m, 1e-8);
     // state magnitude is O(1): an error of 1e-5 means the tolerance was respected. ARKODE's DIRK
     // (default SDIRK 5(3)4, dense Newton) keeps an error near 1e-3 on this lightly damped 20 rad/s
@@ -97,9 +97,64 @@ TEST(Integrator, EveryMethodMatchesTheExactSolutionAcrossInputChanges) {
 }
 
 TEST(Integrator, TighterToleranceIsMoreAccurate) {
-  const double loose = Fly(IntegratorMethod::kArkodeErk, 1e-4).max_error;
-  const double tight = Fly(IntegratorMethod::kArkodeErk, 1e-9).max_error;
-  EXPECT_LT(tight, loose / 100.0);
+  for (IntegratorMethod m : {IntegratorMethod::kDopri5, IntegratorMethod::kArkodeErk}) {
+    const double loose = Fly(m, 1e-4).max_error;
+    const double tight = Fly(m, 1e-9).max_error;
+    EXPECT_LT(tight, loose / 100.0) << IntegratorMethodName(m);
+  }
+}
+
+TEST(Integrator, BuiltInDormandPrinceTakesTheSameStepsAsArkodes) {
+  // the same table and the same error norm: on the oscillator both need about as many steps,
+  // and the built-in one evaluates the right-hand side 7 times per step after an input change
+  // (6 stages, the first one new) where ARKODE's reset costs more
+  const Outcome dp = Fly(IntegratorMethod::kDopri5, 1e-6);
+  const Outcome ark = Fly(IntegratorMethod::kArkodeErk, 1e-6);
+  EXPECT_LE(dp.stats.steps, ark.stats.steps * 13 / 10);
+  EXPECT_LE(dp.stats.rhs_evals, ark.stats.rhs_evals);
+}
+
+// x' = v, v' = -g: a ball dropped from 1 m; the root function is its height
+class Ball : public OdeSystem {
+ public:
+  int size() const override { return 2; }
+  int Rhs(double, const double* x, double* xdot) override {
+    xdot[0] = x[1];
+    xdot[1] = -9.81;
+    return 0;
+  }
+  int NumRoots() const override { return 1; }
+  int Roots(double, const double* x, double* g) override {
+    g[0] = x[0];
+    return 0;
+  }
+};
+
+TEST(Integrator, RootsAreLocatedBetweenTicksWithTheirDirection) {
+  for (IntegratorMethod m : {IntegratorMethod::kDopri5, IntegratorMethod::kArkodeErk}) {
+    Ball ball;
+    IntegratorOptions o;
+    o.method = m;
+    Integrator integ(&ball, o);
+    double x[2] = {1.0, 0.0};
+    std::vector<double> times;
+    std::vector<int> dirs;
+    for (int k = 0; k < 100; ++k) {
+      if (k == 50) x[1] = 10.0;  // thrown up again from below the ground at 0.5 s
+      integ.Restart(0.01 * k, x);
+      const AdvanceResult r = integ.AdvanceTo(0.01 * (k + 1), x);
+      ASSERT_TRUE(r.ok) << r.message;
+      for (size_t i = 0; i < r.root_times.size(); ++i) {
+        times.push_back(r.root_times[i]);
+        dirs.push_back(r.root_directions[i]);
+        EXPECT_NEAR(r.root_states[i][0], 0.0, 1e-8) << IntegratorMethodName(m);
+      }
+    }
+    ASSERT_EQ(times.size(), 2u) << IntegratorMethodName(m);
+    EXPECT_NEAR(times[0], std::sqrt(2.0 / 9.81), 1e-8) << IntegratorMethodName(m);
+    EXPECT_EQ(dirs[0], -1);
+    EXPECT_EQ(dirs[1], +1);
+  }
 }
 
 TEST(Integrator, MultistepPaysForEveryRestartOneStepDoesNot) {

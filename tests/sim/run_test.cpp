@@ -159,12 +159,14 @@ TEST(CsvLog, UnwritablePathThrows) {
 
 TEST(Run, DefaultIntegratorMatchesATightReferenceOnTheHelicopter) {
   // the measurement behind the default (docs/model.md "Integrator choice"), on 10 s of turbulent hover
-  // with a collective 3211: Dormand-Prince 5(4) at rtol 1e-4 against the same at rtol 1e-12
+  // with a collective 3211: the built-in Dormand-Prince 5(4) at rtol 1e-4 against ARKODE's at
+  // rtol 1e-12 (an independent implementation of the same table)
   // navigation on the truth: the sensors' quantization would turn a 1e-12 difference of the state
   // into a one-LSB step and the closed loop would carry it; this measures the integrator alone
   Scenario s = Short(25.0, {{"navigation.source", "truth"}});
-  ASSERT_EQ(s.integrator.method, IntegratorMethod::kArkodeErk);
+  ASSERT_EQ(s.integrator.method, IntegratorMethod::kDopri5);
   Scenario ref = s;
+  ref.integrator.method = IntegratorMethod::kArkodeErk;
   ref.integrator.rtol = 1e-12;
   ref.integrator.atol = 1e-14;
   MemoryLog a, b;

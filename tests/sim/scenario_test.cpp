@@ -145,7 +145,7 @@ TEST_F(ScenarioFiles, MissingRequiredKey) {
 
 TEST_F(ScenarioFiles, BadChoiceListsTheChoices) {
   const std::string msg = ErrorOf("duration: 10\nintegrator: {method: rk45}\n");
-  EXPECT_NE(msg.find("integrator.method = 'rk45': expected one of: arkode_erk"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("integrator.method = 'rk45': expected one of: dopri5, arkode_erk"), std::string::npos) << msg;
 }
 
 TEST_F(ScenarioFiles, ManoeuvreErrorsNameTheListIndex) {
