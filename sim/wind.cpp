@@ -186,8 +186,20 @@ WindModel::WindModel(const WindParams& params, std::vector<GustParams> gusts, ui
       Eigen::Vector3d(-s * std::cos(params_.mean_direction), -s * std::sin(params_.mean_direction), params_.mean_down);
 }
 
-void WindModel::Discretize(Group3& g, double h, double rho) const {
-  if (g.key_h == h && g.key_rho == rho) return;
+namespace {
+// x rounded to the logarithmic grid of relative spacing kDrydenGrid (x > 0)
+double OnGrid(double x) {
+  static const double step = std::log1p(kDrydenGrid);
+  return std::exp(std::round(std::log(x) / step) * step);
+}
+}  // namespace
+
+const WindModel::Discretization& WindModel::Discretize(Group3& cache, double h_exact, double rho_exact) const {
+  const double h = OnGrid(h_exact), rho = OnGrid(rho_exact);
+  for (const Discretization& d : cache.slot)
+    if (d.key_h == h && d.key_rho == rho) return d;
+  Discretization& g = cache.slot[cache.next];
+  cache.next = (cache.next + 1) % Group3::kSlots;
   const Eigen::Matrix3d a = GroupA(rho);
   Eigen::Matrix3d qd;
   if (h * std::max(1.0, 1.0 / rho) <= 1.0) {
@@ -209,6 +221,7 @@ void WindModel::Discretize(Group3& g, double h, double rho) const {
   g.chol_q = CholeskySemiDefinite(qd);
   g.key_h = h;
   g.key_rho = rho;
+  return g;
 }
 
 void WindModel::DrawStationary(double rho_v, double rho_w) {
@@ -260,10 +273,10 @@ void WindModel::Step(double dt, double altitude_m, double airspeed_mps, double h
 
   x_u_ = GaussMarkovStep(x_u_, dt / t_u, n_u);
   x_p_ = GaussMarkovStep(x_p_, dt / t_p, n_p);
-  Discretize(g_vr_, dt / t_v, rho_r);
-  Discretize(g_wq_, dt / t_w, rho_q);
-  x_vr_ = g_vr_.phi * x_vr_ + g_vr_.chol_q * n_vr;
-  x_wq_ = g_wq_.phi * x_wq_ + g_wq_.chol_q * n_wq;
+  const Discretization& d_vr = Discretize(g_vr_, dt / t_v, rho_r);
+  const Discretization& d_wq = Discretize(g_wq_, dt / t_w, rho_q);
+  x_vr_ = d_vr.phi * x_vr_ + d_vr.chol_q * n_vr;
+  x_wq_ = d_wq.phi * x_wq_ + d_wq.chol_q * n_wq;
 
   uvw_T_ = Eigen::Vector3d(sc.sigma_u * x_u_, sc.sigma_u * kOutY.dot(x_vr_), sc.sigma_w * kOutY.dot(x_wq_));
   if (params_.rates_enabled != 0.0) {

@@ -66,6 +66,14 @@
 /// change of V or h changes the time scales and the scale factors sigma without a transient. The
 /// states start from the stationary distribution at the first Step().
 ///
+/// The v/r and w/q groups' matrices (a 6x6 matrix exponential each) depend on h = dt/T and rho,
+/// which move with the altitude and the airspeed every tick. They are computed at h and rho
+/// rounded to a logarithmic grid of relative spacing kDrydenGrid (0.5%) and cached, so that they
+/// are recomputed only when the altitude or the airspeed has moved by about 0.5%: the time scales
+/// used are within 0.25% of the exact ones, the variances stay exact (the stationary covariance
+/// of the normalized filters depends on neither), and the scale factors sigma are exact. The
+/// rounding is a function of the inputs alone, so a restored checkpoint continues bit for bit.
+///
 /// ## Discrete 1-cosine gusts
 /// With tau = t - start, T_r = ramp, T_h = hold and amplitude V_m (a vector in W, m/s):
 ///   v(t) = (V_m/2)(1 - cos(pi tau / T_r))              for 0 <= tau < T_r
@@ -106,6 +114,9 @@ namespace helisim::sim {
 struct WindError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+/// Relative spacing of the grid on which the Dryden filters are discretized (see the file comment).
+constexpr double kDrydenGrid = 0.005;
 
 /// Metres per second in one knot (exactly 1852 m / 3600 s).
 constexpr double kMpsPerKnot = 1852.0 / 3600.0;
@@ -217,13 +228,21 @@ class WindModel {
   const std::vector<GustParams>& gusts() const { return gusts_; }
 
  private:
-  /// Exact discretization of one 3-state (2 for v or w, 1 for the rate filter) group.
-  struct Group3 {
-    double key_h = -1.0, key_rho = -1.0;  // cache key: step in theta units, rate/linear ratio
+  /// Exact discretization of one 3-state (2 for v or w, 1 for the rate filter) group, at one
+  /// grid point (h, rho).
+  struct Discretization {
+    double key_h = -1.0, key_rho = -1.0;  // step in theta units, rate/linear ratio (on the grid)
     Eigen::Matrix3d phi = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d chol_q = Eigen::Matrix3d::Zero();  // lower Cholesky factor of Qd
   };
-  void Discretize(Group3& g, double h, double rho) const;
+  /// The last few grid points' discretizations of one group (a pure cache: not part of the state).
+  struct Group3 {
+    static constexpr int kSlots = 4;
+    Discretization slot[kSlots];
+    int next = 0;
+  };
+  /// The discretization of a group at (h, rho) rounded to the grid (see the file comment).
+  const Discretization& Discretize(Group3& g, double h, double rho) const;
   void DrawStationary(double rho_v, double rho_w);
 
   WindParams params_;
