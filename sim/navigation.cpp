@@ -240,22 +240,39 @@ void NavigationFilter::Propagate(const Entry& prev, const NavInputs& in, Entry* 
   const Mat3 Fpt = -0.5 * dt * dt * RaX, Fpa = -0.5 * dt * dt * R_mid;
   const Mat3 Fvt = -dt * RaX, Fva = -dt * R_mid;
   const Mat3 Ftt = dq.toRotationMatrix().transpose();
+  // P+ = F P F' as F (F P)': F applied to the 15 columns of P, then to the 15 columns of the
+  // transpose of the result (contiguous columns; F is applied block by block, mostly I and 0)
+  double fpt[3][3], fpa[3][3], fvt[3][3], fva[3][3], ftt[3][3];  // the blocks, row-major
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) {
+      fpt[i][k] = Fpt(i, k);
+      fpa[i][k] = Fpa(i, k);
+      fvt[i][k] = Fvt(i, k);
+      fva[i][k] = Fva(i, k);
+      ftt[i][k] = Ftt(i, k);
+    }
+  const auto apply_f = [&](const double* c, double* out) {
+    const double* p = c + kErrPos;
+    const double* v = c + kErrVel;
+    const double* th = c + kErrAtt;
+    const double* bg = c + kErrGyroBias;
+    const double* ba = c + kErrAccelBias;
+    for (int i = 0; i < 3; ++i) {
+      out[kErrPos + i] = p[i] + dt * v[i] + (fpt[i][0] * th[0] + fpt[i][1] * th[1] + fpt[i][2] * th[2]) +
+                         (fpa[i][0] * ba[0] + fpa[i][1] * ba[1] + fpa[i][2] * ba[2]);
+      out[kErrVel + i] = v[i] + (fvt[i][0] * th[0] + fvt[i][1] * th[1] + fvt[i][2] * th[2]) +
+                         (fva[i][0] * ba[0] + fva[i][1] * ba[1] + fva[i][2] * ba[2]);
+      out[kErrAtt + i] = (ftt[i][0] * th[0] + ftt[i][1] * th[1] + ftt[i][2] * th[2]) - dt * bg[i];
+      out[kErrGyroBias + i] = bg[i];
+      out[kErrAccelBias + i] = ba[i];
+    }
+  };
   const Mat15& P0 = prev.P;
   Mat15 A;  // F P
-  A.middleRows<3>(kErrPos) = P0.middleRows<3>(kErrPos) + dt * P0.middleRows<3>(kErrVel) +
-                             Fpt * P0.middleRows<3>(kErrAtt) + Fpa * P0.middleRows<3>(kErrAccelBias);
-  A.middleRows<3>(kErrVel) =
-      P0.middleRows<3>(kErrVel) + Fvt * P0.middleRows<3>(kErrAtt) + Fva * P0.middleRows<3>(kErrAccelBias);
-  A.middleRows<3>(kErrAtt) = Ftt * P0.middleRows<3>(kErrAtt) - dt * P0.middleRows<3>(kErrGyroBias);
-  A.middleRows<6>(kErrGyroBias) = P0.middleRows<6>(kErrGyroBias);
-  Mat15 P;  // (F P) F'
-  P.middleCols<3>(kErrPos) = A.middleCols<3>(kErrPos) + dt * A.middleCols<3>(kErrVel) +
-                             A.middleCols<3>(kErrAtt) * Fpt.transpose() +
-                             A.middleCols<3>(kErrAccelBias) * Fpa.transpose();
-  P.middleCols<3>(kErrVel) = A.middleCols<3>(kErrVel) + A.middleCols<3>(kErrAtt) * Fvt.transpose() +
-                             A.middleCols<3>(kErrAccelBias) * Fva.transpose();
-  P.middleCols<3>(kErrAtt) = A.middleCols<3>(kErrAtt) * Ftt.transpose() - dt * A.middleCols<3>(kErrGyroBias);
-  P.middleCols<6>(kErrGyroBias) = A.middleCols<6>(kErrGyroBias);
+  for (int j = 0; j < kNavErrStates; ++j) apply_f(P0.col(j).data(), A.col(j).data());
+  const Mat15 At = A.transpose();  // P F'
+  Mat15 P;                         // F (P F')
+  for (int j = 0; j < kNavErrStates; ++j) apply_f(At.col(j).data(), P.col(j).data());
 
   const double qa = params_.accel_noise_density * params_.accel_noise_density * dt;
   const double qg = params_.gyro_noise_density * params_.gyro_noise_density * dt;
@@ -472,11 +489,18 @@ NavEstimate NavigationFilter::Update(const NavInputs& in) {
   if (std::isfinite(last.t) && std::abs(in.t - last.t - dt_) > 0.01 * dt_)
     throw NavError("NavigationFilter::Update: t = " + std::to_string(in.t) +
                    " does not follow t = " + std::to_string(last.t) + " by dt = " + std::to_string(dt_));
-  Entry e;
-  Propagate(last, in, &e);
-  ApplyLocal(&e, true);
-  buf_.push_back(e);
-  while (static_cast<int>(buf_.size()) > delay_ticks_ + 1) buf_.pop_front();
+  if (delay_ticks_ == 0 && buf_.size() == 1) {
+    // no GPS latency: one entry, propagated in place (Propagate reads each field of prev before it
+    // writes that field of next)
+    Propagate(buf_.back(), in, &buf_.back());
+    ApplyLocal(&buf_.back(), true);
+  } else {
+    // propagated straight into the new entry (a deque keeps the references to the others valid)
+    buf_.emplace_back();
+    Propagate(last, in, &buf_.back());
+    ApplyLocal(&buf_.back(), true);
+    while (static_cast<int>(buf_.size()) > delay_ticks_ + 1) buf_.pop_front();
+  }
 
   if (in.gps_new) {
     // rewind to the tick the sample measured, update there, replay to now
@@ -484,10 +508,9 @@ NavEstimate NavigationFilter::Update(const NavInputs& in) {
     const int j = std::max(0, n - 1 - delay_ticks_);
     ApplyGps(&buf_[j], in, true);
     for (int i = j + 1; i < n; ++i) {
-      Entry re;
-      Propagate(buf_[i - 1], buf_[i].in, &re);
-      ApplyLocal(&re, false);
-      buf_[i] = re;
+      // in place: Propagate reads each field it writes first (its `in` is the entry's own)
+      Propagate(buf_[i - 1], buf_[i].in, &buf_[i]);
+      ApplyLocal(&buf_[i], false);
     }
   }
   return estimate();
