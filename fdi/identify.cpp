@@ -198,6 +198,11 @@ StateSpaceModel IdentifyModel(const std::vector<Experiment>& raw, double dt,
   model.fit = ComputeFitPooled(model, raw);
   model.innovation_covariance = InnovationCovariance(model, raw);
   model.method = "okid";
+  model.identification.realization = options.okid.realization == RealizationMethod::kEraDc ? "era-dc" : "era";
+  model.identification.observer_gain = options.okid.gain == GainRealization::kSeparate ? "separate"
+                                       : options.okid.weight_by_innovation             ? "combined"
+                                                                                       : "combined-unweighted";
+  model.identification.order_selection = r.order_selection;
   if (details) *details = std::move(r);
   return model;
 }

@@ -14,6 +14,8 @@
 
 #include <Eigen/Dense>
 
+#include "fdi/order_selection.h"
+
 namespace helisim::fdi {
 
 /// The observer equation as written into every model file.
@@ -34,6 +36,17 @@ struct SourceRange {
   std::string file;
   double from_s = 0.0;  ///< time of the first used row (s, log's column t)
   double to_s = 0.0;    ///< time of the last used row (s)
+};
+
+/// How an OKID model was identified, beyond its matrices (empty strings: not recorded, or not OKID).
+struct IdentificationRecord {
+  std::string realization;    ///< era | era-dc
+  std::string observer_gain;  ///< combined | separate (fdi/okid.h GainRealization)
+  /// The model's sample period is `decimation` rows of the log it came from; `rate_reason` says why
+  /// (a channel that holds its samples, e.g. "gps_new: a fresh sample every 10 rows", or "--decimate").
+  int decimation = 1;
+  std::string rate_reason;
+  OrderSelection order_selection;  ///< empty candidates: the order was given
 };
 
 /// An identified discrete-time model and observer (see the file comment for the convention).
@@ -62,6 +75,7 @@ struct StateSpaceModel {
   std::string method = "okid";             ///< how it was obtained: okid, arx, kalman
   std::vector<OutputFit> fit;              ///< q entries, on the identification data
   std::vector<SourceRange> source;         ///< logs and time ranges used
+  IdentificationRecord identification;     ///< how it was identified (OKID)
 };
 
 /// A bank of models (the seed paper's Figure 2: one observer per output, each driven by all inputs

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "fdi/errors.h"
@@ -351,79 +352,133 @@ int EraMarkovCount(const EraOptions& o) {
   return o.rows + o.cols + extra;
 }
 
-Realization RealizeEra(const std::vector<Eigen::MatrixXd>& Y, int order, const EraOptions& o) {
+HankelRealizer::HankelRealizer(const std::vector<Eigen::MatrixXd>& Y, const EraOptions& o,
+                               const Eigen::MatrixXd& column_weight)
+    : method_(o.method) {
   if (o.rows < 1 || o.cols < 1) throw OptionError("ERA: Hankel block rows and columns must be >= 1");
   if (o.method == RealizationMethod::kEraDc && (o.dc_blocks < 0 || o.dc_spacing < 1))
     throw OptionError("ERA-DC: need dc_blocks >= 0 and dc_spacing >= 1");
   if (static_cast<int>(Y.size()) < EraMarkovCount(o) + 1)
     throw IdentificationError("ERA: " + std::to_string(EraMarkovCount(o) + 1) + " Markov parameters needed, " +
                               std::to_string(Y.size()) + " given");
-  const Eigen::Index q = Y[0].rows();
-  const Eigen::Index m = Y[0].cols();
+  q_ = Y[0].rows();
+  w_ = Y[0].cols();
+  D_ = Y[0];
+  const bool weighted = column_weight.size() > 0;
+  if (weighted && (column_weight.rows() != w_ || column_weight.cols() != w_))
+    throw InputError("ERA: the column weight must be " + std::to_string(w_) + " x " + std::to_string(w_));
   const int a = o.rows, b = o.cols;
+  aq_ = a * q_;
+  full_ = static_cast<int>(std::min<Eigen::Index>(aq_, b * w_));
   auto hankel = [&](int shift) {
-    Eigen::MatrixXd H(a * q, b * m);
+    Eigen::MatrixXd H(aq_, b * w_);
     for (int i = 0; i < a; ++i)
-      for (int j = 0; j < b; ++j) H.block(i * q, j * m, q, m) = Y[shift + i + j + 1];
+      for (int j = 0; j < b; ++j)
+        H.block(i * q_, j * w_, q_, w_) =
+            weighted ? Eigen::MatrixXd(Y[shift + i + j + 1] * column_weight) : Y[shift + i + j + 1];
     return H;
   };
+  // H(0)(:, 1:w) without the weight: [Y_1; ...; Y_alpha]
+  Eigen::MatrixXd first(aq_, w_);
+  for (int i = 0; i < a; ++i) first.middleRows(i * q_, q_) = Y[i + 1];
   const Eigen::MatrixXd H0 = hankel(0);
   Eigen::BDCSVD<Eigen::MatrixXd> svd(H0, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  Realization out;
-  out.hankel_singular_values = svd.singularValues();
-  const int full = static_cast<int>(std::min(a * q, b * m));
-  const int max_order = o.max_order > 0 ? std::min(o.max_order, full) : full - 1;
-  int n = order > 0 ? order : ChooseOrderLargestGap(out.hankel_singular_values, max_order);
-  const double sv0 = out.hankel_singular_values(0);
-  if (order > full)
-    throw IdentificationError("ERA: order " + std::to_string(order) + " exceeds the Hankel size " +
-                              std::to_string(full) + "; hint: increase --markov");
-  if (!(sv0 > 0.0) || !(out.hankel_singular_values(n - 1) > 1e-14 * sv0)) {
-    std::ostringstream os;
-    os << "ERA: order " << n << " exceeds the numerical rank of the Hankel matrix (singular value " << n << " is "
-       << (sv0 > 0 ? out.hankel_singular_values(n - 1) / sv0 : 0.0)
-       << " of the largest); hint: choose a smaller --order or --order auto";
-    throw IdentificationError(os.str());
-  }
-  out.order = n;
-  out.D = Y[0];
-  if (o.method == RealizationMethod::kEra) {
-    const Eigen::MatrixXd U = svd.matrixU().leftCols(n);
-    const Eigen::MatrixXd V = svd.matrixV().leftCols(n);
-    const Eigen::VectorXd sq = out.hankel_singular_values.head(n).cwiseSqrt();
-    const Eigen::VectorXd isq = sq.cwiseInverse();
-    const Eigen::MatrixXd H1 = hankel(1);
-    out.A = isq.asDiagonal() * (U.transpose() * H1 * V) * isq.asDiagonal();
-    out.B = (sq.asDiagonal() * V.transpose()).leftCols(m);
-    out.C = (U * sq.asDiagonal()).topRows(q);
-    return out;
+  sv_ = svd.singularValues();
+  auto count_above = [](const Eigen::VectorXd& v) {
+    int r = 0;
+    while (r < v.size() && v(0) > 0.0 && v(r) > 1e-14 * v(0)) ++r;
+    return r;
+  };
+  rank_ = count_above(sv_);
+  if (rank_ == 0) return;
+  if (method_ == RealizationMethod::kEra) {
+    const Eigen::MatrixXd U = svd.matrixU().leftCols(rank_);
+    shift_ = U.transpose() * hankel(1) * svd.matrixV().leftCols(rank_);
+    input_ = U.transpose() * first;
+    left_ = U.topRows(q_);
+    s_ = sv_.head(rank_);
+    return;
   }
   // ERA-DC: block correlation Hankel U(k)_{ij} = R(k + (i+j) tau), R(k) = H(k) H(0)^T.
   const int xi = o.dc_blocks, tau = o.dc_spacing;
-  const Eigen::Index aq = a * q;
   std::vector<Eigen::MatrixXd> R;
   for (int k = 0; k <= 1 + 2 * xi * tau; ++k) R.push_back(hankel(k) * H0.transpose());
   auto corr = [&](int shift) {
-    Eigen::MatrixXd Uk((xi + 1) * aq, (xi + 1) * aq);
+    Eigen::MatrixXd Uk((xi + 1) * aq_, (xi + 1) * aq_);
     for (int i = 0; i <= xi; ++i)
-      for (int j = 0; j <= xi; ++j) Uk.block(i * aq, j * aq, aq, aq) = R[shift + (i + j) * tau];
+      for (int j = 0; j <= xi; ++j) Uk.block(i * aq_, j * aq_, aq_, aq_) = R[shift + (i + j) * tau];
     return Uk;
   };
   Eigen::BDCSVD<Eigen::MatrixXd> dsvd(corr(0), Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::VectorXd& ds = dsvd.singularValues();
-  if (!(ds(n - 1) > 1e-14 * ds(0)))
-    throw IdentificationError("ERA-DC: order " + std::to_string(n) +
-                              " exceeds the rank of the correlation matrix; hint: choose a smaller --order");
-  const Eigen::MatrixXd U = dsvd.matrixU().leftCols(n);
-  const Eigen::MatrixXd V = dsvd.matrixV().leftCols(n);
-  const Eigen::VectorXd sq = ds.head(n).cwiseSqrt();
+  rank_ = std::min(rank_, count_above(dsvd.singularValues()));
+  const Eigen::MatrixXd Ur = dsvd.matrixU().leftCols(rank_);
+  shift_ = Ur.transpose() * corr(1) * dsvd.matrixV().leftCols(rank_);
+  left_ = Ur.topRows(aq_);
+  s_ = dsvd.singularValues().head(rank_);
+  input_ = first;
+}
+
+Realization HankelRealizer::Realize(int n) const {
+  if (n > full_)
+    throw IdentificationError("ERA: order " + std::to_string(n) + " exceeds the Hankel size " + std::to_string(full_) +
+                              "; hint: increase --markov");
+  if (n < 1 || n > rank_) {
+    std::ostringstream os;
+    if (sv_.size() == 0 || !(sv_(0) > 0.0)) {
+      os << "ERA: the Hankel matrix is zero: the data carry no input-output information";
+    } else {
+      os << (method_ == RealizationMethod::kEraDc ? "ERA-DC" : "ERA") << ": order " << n
+         << " exceeds the numerical rank of the Hankel matrix (" << rank_ << "; singular value " << n << " is "
+         << (n <= sv_.size() ? sv_(n - 1) / sv_(0) : 0.0)
+         << " of the largest); hint: choose a smaller --order or --order auto";
+    }
+    throw IdentificationError(os.str());
+  }
+  Realization out;
+  out.hankel_singular_values = sv_;
+  out.order = n;
+  out.D = D_;
+  const Eigen::VectorXd sq = s_.head(n).cwiseSqrt();
   const Eigen::VectorXd isq = sq.cwiseInverse();
-  out.A = isq.asDiagonal() * (U.transpose() * corr(1) * V) * isq.asDiagonal();
-  const Eigen::MatrixXd P = U * sq.asDiagonal();
-  out.C = P.topRows(q);
-  const Eigen::MatrixXd Q = P.topRows(aq).completeOrthogonalDecomposition().solve(H0);
-  out.B = Q.leftCols(m);
+  out.A = isq.asDiagonal() * shift_.topLeftCorner(n, n) * isq.asDiagonal();
+  if (method_ == RealizationMethod::kEra) {
+    out.B = isq.asDiagonal() * input_.topRows(n);
+    out.C = left_.leftCols(n) * sq.asDiagonal();
+    return out;
+  }
+  const Eigen::MatrixXd P = left_.leftCols(n) * sq.asDiagonal();  // P_xi(1:alpha q, 1:n)
+  out.C = P.topRows(q_);
+  out.B = P.completeOrthogonalDecomposition().solve(input_);
   return out;
+}
+
+Realization RealizeEra(const std::vector<Eigen::MatrixXd>& Y, int order, const EraOptions& o) {
+  const HankelRealizer h(Y, o);
+  const int full = h.full_size();
+  if (order > full)
+    throw IdentificationError("ERA: order " + std::to_string(order) + " exceeds the Hankel size " +
+                              std::to_string(full) + "; hint: increase --markov");
+  const int max_order = o.max_order > 0 ? std::min(o.max_order, full) : full - 1;
+  const int n = order > 0 ? order : ChooseOrderLargestGap(h.hankel_singular_values(), max_order);
+  return h.Realize(n);
+}
+
+std::vector<Eigen::MatrixXd> CombinedMarkovParameters(const ObserverMarkovParameters& obs, int count) {
+  const std::vector<Eigen::MatrixXd> Y = SystemMarkovParameters(obs, count);
+  const std::vector<Eigen::MatrixXd> Yo = ObserverGainMarkovParameters(obs, count);
+  const Eigen::Index q = obs.D.rows(), m = obs.D.cols();
+  std::vector<Eigen::MatrixXd> M;
+  M.reserve(Y.size());
+  for (std::size_t k = 0; k < Y.size(); ++k) {
+    Eigen::MatrixXd b(q, m + q);
+    b.leftCols(m) = Y[k];
+    if (k == 0)
+      b.rightCols(q).setZero();
+    else
+      b.rightCols(q) = Yo[k - 1];
+    M.push_back(std::move(b));
+  }
+  return M;
 }
 
 Eigen::MatrixXd ObserverGainFromMarkov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C,
@@ -473,6 +528,334 @@ Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::Matri
       "(the identified (A, C) may not be detectable)");
 }
 
+namespace {
+
+// The stabilizing predictor gains of OkidResult's fallback, (a) then (b) (those whose Riccati
+// recursion converged). Throws IdentificationError if neither did.
+std::vector<Eigen::MatrixXd> FallbackGains(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
+                                           const Eigen::MatrixXd& G, const Eigen::MatrixXd& residual_covariance) {
+  // The identified innovations model x+ = A x + B u + K0 e, y = C x + D u + e, cov(e) = Re
+  // (K0 = -G) has a non-minimum-phase noise part. Its stochastic part has the covariances
+  // Q = K0 Re K0^T, S = K0 Re, R = Re; the stabilizing solution of the Riccati equation for them is
+  // the spectral factor with the same output spectrum whose predictor A - K C is stable (for a
+  // minimum-phase K0 it returns K0 itself). A small regularization makes the solution unique.
+  const Eigen::Index n = A.rows(), q = C.rows();
+  const Eigen::MatrixXd K0 = -G;
+  Eigen::MatrixXd Re = 0.5 * (residual_covariance + residual_covariance.transpose());
+  const Eigen::MatrixXd In = Eigen::MatrixXd::Identity(n, n), Iq = Eigen::MatrixXd::Identity(q, q);
+  std::vector<Eigen::MatrixXd> gains;
+  try {
+    const double eps = kRiccatiRegularization * Re.trace() / static_cast<double>(q) + 1e-12;
+    gains.push_back(KalmanPredictorGain(A, C, K0 * Re * K0.transpose() + eps * In, Re + eps * Iq, K0 * Re));
+  } catch (const IdentificationError&) {
+  }
+  // A second candidate that does not trust G at all: the Kalman gain for process noise entering
+  // like the inputs, Q = B B^T (scaled inputs have unit variance), R = Re.
+  try {
+    gains.push_back(KalmanPredictorGain(A, C, B * B.transpose() + 1e-6 * In, Re + 1e-6 * Iq));
+  } catch (const IdentificationError&) {
+    if (gains.empty()) throw;
+  }
+  return gains;
+}
+
+double SpectralRadius(const Eigen::MatrixXd& M) { return M.size() == 0 ? 0.0 : M.eigenvalues().cwiseAbs().maxCoeff(); }
+
+// How the final model and the order candidates are realized from observer Markov parameters.
+struct RealizationPlan {
+  EraOptions era;
+  GainRealization gain = GainRealization::kCombined;
+  bool weight_by_innovation = false;
+  int p = 0;
+};
+
+// The realizer of the plan's Hankel matrix (combined [Y, Yo] or Y alone) and, for kSeparate, the
+// observer-gain Markov parameters Yo_1..Yo_p that the gain is fitted to.
+struct Realizer {
+  HankelRealizer hankel;
+  std::vector<Eigen::MatrixXd> system_markov, gain_markov;
+};
+
+Realizer MakeRealizer(const ObserverMarkovParameters& obs, const RealizationPlan& plan) {
+  const int count = EraMarkovCount(plan.era);
+  std::vector<Eigen::MatrixXd> Y = SystemMarkovParameters(obs, count);
+  std::vector<Eigen::MatrixXd> Yo = ObserverGainMarkovParameters(obs, count);
+  if (plan.gain == GainRealization::kSeparate) {
+    HankelRealizer h(Y, plan.era);
+    return {std::move(h), std::move(Y), std::move(Yo)};
+  }
+  const Eigen::Index q = obs.D.rows(), m = obs.D.cols();
+  std::vector<Eigen::MatrixXd> M = CombinedMarkovParameters(obs, count);
+  Eigen::MatrixXd W;
+  if (plan.weight_by_innovation) {
+    // W = blockdiag(I_m, Re^1/2), the symmetric square root (eigenvalues floored at 0)
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 *
+                                                       (obs.residual_covariance + obs.residual_covariance.transpose()));
+    const Eigen::MatrixXd root =
+        eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
+    W = Eigen::MatrixXd::Identity(m + q, m + q);
+    W.bottomRightCorner(q, q) = root;
+  }
+  HankelRealizer h(M, plan.era, W);
+  return {std::move(h), std::move(Y), std::move(Yo)};
+}
+
+// One realized model of order n with its gain as realized (before any fallback).
+struct Candidate {
+  Eigen::MatrixXd A, B, C, D, G;
+  Eigen::VectorXd hankel_singular_values;
+  double radius = 0.0;  // of A + G C
+};
+
+Candidate RealizeOrder(const Realizer& r, const RealizationPlan& plan, int n, Eigen::Index m, Eigen::Index q) {
+  const Realization real = r.hankel.Realize(n);
+  Candidate c;
+  c.A = real.A;
+  c.C = real.C;
+  c.hankel_singular_values = real.hankel_singular_values;
+  if (plan.gain == GainRealization::kCombined) {
+    c.B = real.B.leftCols(m);
+    c.G = real.B.rightCols(q);
+    c.D = real.D.leftCols(m);
+  } else {
+    c.B = real.B;
+    c.D = real.D;
+    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(plan.p), r.gain_markov.size());
+    const std::vector<Eigen::MatrixXd> Yo(r.gain_markov.begin(),
+                                          r.gain_markov.begin() + static_cast<std::ptrdiff_t>(k));
+    c.G = ObserverGainFromMarkov(c.A, c.C, Yo);
+  }
+  c.radius = SpectralRadius(c.A + c.G * c.C);
+  return c;
+}
+
+// The held-out part of the data for the order scores: rows k in [N_f, N) of every experiment long
+// enough to lose its last fraction (N_f = N - floor(fraction N), and more than 2 p + 1 rows kept);
+// `fit` holds the experiments without their held-out rows.
+struct Holdout {
+  std::vector<Eigen::Index> fit_end;  // N_f per experiment (N: none held out)
+  std::vector<Experiment> fit;
+  long long rows = 0;
+};
+
+Holdout SplitHoldout(const std::vector<Experiment>& experiments, int p, double fraction) {
+  Holdout h;
+  for (const auto& ex : experiments) {
+    const Eigen::Index N = ex.u.cols();
+    const Eigen::Index held = static_cast<Eigen::Index>(std::floor(fraction * static_cast<double>(N)));
+    const Eigen::Index nf = N - held;
+    if (held < 1 || nf < 2 * static_cast<Eigen::Index>(p) + 2) {
+      h.fit_end.push_back(N);
+      h.fit.push_back(ex);
+      continue;
+    }
+    h.fit_end.push_back(nf);
+    h.fit.push_back({ex.u.leftCols(nf), ex.y.leftCols(nf)});
+    h.rows += held;
+  }
+  return h;
+}
+
+// Per-output held-out var(e) / var(y) of the one-step predictor x+ = (A - K C) x + (B - K D) u + K y,
+// y^ = C x + D u over the held-out rows of every experiment. The predictor starts from x = 0 early
+// enough before the held-out rows (in the fit part, whose outputs it reads as any predictor does)
+// that the start is forgotten: rho(A - K C)^W < 1e-8.
+Eigen::VectorXd HoldoutErrorRatio(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
+                                  const Eigen::MatrixXd& D, const Eigen::MatrixXd& K, double radius,
+                                  const std::vector<Experiment>& experiments, const Holdout& h) {
+  const Eigen::Index q = C.rows(), m = B.cols(), n = A.rows();
+  const Eigen::MatrixXd Af = A - K * C;
+  Eigen::MatrixXd Bf(n, m + q);
+  Bf.leftCols(m) = B - K * D;
+  Bf.rightCols(q) = K;
+  const double w = radius < 1e-12 ? static_cast<double>(n) : std::ceil(std::log(1e-8) / std::log(radius));
+  Eigen::VectorXd se = Eigen::VectorXd::Zero(q), se2 = se, sy = se, sy2 = se;
+  double count = 0.0;
+  for (std::size_t e = 0; e < experiments.size(); ++e) {
+    const Experiment& ex = experiments[e];
+    const Eigen::Index N = ex.u.cols(), nf = h.fit_end[e];
+    if (nf >= N) continue;
+    const Eigen::Index s0 = std::max<Eigen::Index>(0, nf - static_cast<Eigen::Index>(std::min(w, 1e9)));
+    const Eigen::Index len = N - s0;
+    const Eigen::MatrixXd drive = Bf.leftCols(m) * ex.u.middleCols(s0, len) + K * ex.y.middleCols(s0, len);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    Eigen::MatrixXd X(n, N - nf);
+    for (Eigen::Index k = 0; k < len; ++k) {
+      if (s0 + k >= nf) X.col(s0 + k - nf) = x;
+      x = Af * x + drive.col(k);
+    }
+    const Eigen::MatrixXd err = ex.y.rightCols(N - nf) - C * X - D * ex.u.rightCols(N - nf);
+    se += err.rowwise().sum();
+    se2 += err.rowwise().squaredNorm();
+    sy += ex.y.rightCols(N - nf).rowwise().sum();
+    sy2 += ex.y.rightCols(N - nf).rowwise().squaredNorm();
+    count += static_cast<double>(N - nf);
+  }
+  Eigen::VectorXd ratio(q);
+  for (Eigen::Index i = 0; i < q; ++i) {
+    const double var_e = se2(i) / count - std::pow(se(i) / count, 2);
+    const double var_y = sy2(i) / count - std::pow(sy(i) / count, 2);
+    ratio(i) =
+        var_y > 0.0 && std::isfinite(var_e) ? std::max(var_e, 0.0) / var_y : std::numeric_limits<double>::quiet_NaN();
+  }
+  return ratio;
+}
+
+constexpr double kExactRatio = 1e-9;  // a held-out var(e)/var(y) below this counts as exact
+
+// Candidate orders: 1..24, then steps of about 12% up to max_order.
+std::vector<int> CandidateGrid(int max_order) {
+  std::vector<int> g;
+  for (int n = 1; n <= std::min(max_order, 24); ++n) g.push_back(n);
+  int n = 24;
+  while (n < max_order) {
+    n = std::min(max_order, std::max(n + 1, static_cast<int>(std::lround(1.12 * n))));
+    g.push_back(n);
+  }
+  return g;
+}
+
+OrderSelection SelectOrder(const std::vector<Experiment>& experiments, const OkidOptions& options,
+                           const RealizationPlan& plan, int max_order) {
+  const OrderSelectionOptions& so = options.order_selection;
+  const int p = options.markov_parameters;
+  if (!(so.holdout_fraction > 0.0 && so.holdout_fraction <= 0.5))
+    throw OptionError("OKID: the held-out fraction of --order auto must be in (0, 0.5]");
+  if (!(so.tolerance >= 0.0) || !std::isfinite(so.tolerance))
+    throw OptionError("OKID: the order tolerance must be >= 0");
+  const Holdout h = SplitHoldout(experiments, p, so.holdout_fraction);
+  const Eigen::Index m = experiments.front().u.rows(), q = experiments.front().y.rows();
+  if (h.rows < 10 * (q + 1)) {
+    std::ostringstream os;
+    os << "--order auto scores the candidate orders on the last " << 100.0 * so.holdout_fraction
+       << "% of every experiment, but the experiments are too short to hold any out (each needs more than " << 2 * p + 1
+       << " samples before its held-out part); hint: give --order N, use longer "
+       << "records, or a smaller --markov";
+    throw TooFewSamplesError(os.str());
+  }
+  ObserverMarkovParameters obs;
+  try {
+    obs = EstimateObserverMarkov(h.fit, p, options.least_squares);
+  } catch (const TooFewSamplesError& e) {
+    throw TooFewSamplesError(std::string(e.what()) + " (--order auto fits the candidates on the first " +
+                             std::to_string(static_cast<int>(std::lround(100.0 * (1.0 - so.holdout_fraction)))) +
+                             "% of every experiment; give --order N to use all of it)");
+  }
+  const Realizer r = MakeRealizer(obs, plan);
+  const int top = std::min(max_order, r.hankel.numerical_rank());
+  if (top < 1) throw IdentificationError("Hankel matrix is zero: the data carry no input-output information");
+
+  OrderSelection sel;
+  sel.holdout_fraction = so.holdout_fraction;
+  sel.tolerance = so.tolerance;
+  sel.holdout_samples = h.rows;
+  std::ostringstream rule;
+  rule << "smallest order whose held-out score is within " << 100.0 * so.tolerance
+       << "% of the best; score = geometric mean over the outputs of var(e)/var(y) (floored at 1e-9) of the "
+          "one-step prediction error on the last "
+       << 100.0 * so.holdout_fraction << "% of every experiment, the model fitted on the rest";
+  sel.rule = rule.str();
+
+  std::map<int, OrderCandidate> scored;
+  auto score = [&](int n) -> const OrderCandidate& {
+    auto it = scored.find(n);
+    if (it != scored.end()) return it->second;
+    OrderCandidate c;
+    c.order = n;
+    c.score = std::numeric_limits<double>::quiet_NaN();
+    try {
+      const Candidate cand = RealizeOrder(r, plan, n, m, q);
+      std::vector<Eigen::MatrixXd> gains{-cand.G};
+      if (!(cand.radius < 1.0)) gains = FallbackGains(cand.A, cand.B, cand.C, cand.G, obs.residual_covariance);
+      // the better of the gains on the held-out score (the final model picks on the fit data)
+      for (const Eigen::MatrixXd& K : gains) {
+        const double radius = SpectralRadius(cand.A - K * cand.C);
+        if (!(radius < 1.0)) continue;
+        const Eigen::VectorXd ratio = HoldoutErrorRatio(cand.A, cand.B, cand.C, cand.D, K, radius, experiments, h);
+        if (!ratio.allFinite()) continue;
+        const double s = std::exp(ratio.cwiseMax(kExactRatio).array().log().mean());
+        if (std::isnan(c.score) || s < c.score) {
+          c.score = s;
+          c.observer_radius = radius;
+          c.holdout_vaf.resize(static_cast<std::size_t>(q));
+          for (Eigen::Index i = 0; i < q; ++i) c.holdout_vaf[static_cast<std::size_t>(i)] = 100.0 * (1.0 - ratio(i));
+        }
+      }
+      if (std::isnan(c.score)) c.observer_radius = cand.radius;
+    } catch (const IdentificationError&) {
+    }
+    c.usable = std::isfinite(c.score);
+    return scored.emplace(n, std::move(c)).first->second;
+  };
+
+  // Every order up to 24; beyond, the scan goes on while doubling the order still lowers the best
+  // score by more than the tolerance.
+  const std::vector<int> all = CandidateGrid(top);
+  std::vector<int> grid;
+  auto best_up_to = [&](int order) {
+    const OrderCandidate* best = nullptr;
+    for (const auto& [n, c] : scored)
+      if (n <= order && c.usable && (!best || c.score < best->score)) best = &c;
+    return best;
+  };
+  for (int n : all) {
+    score(n);
+    grid.push_back(n);
+    if (n < 48) continue;
+    const OrderCandidate* now = best_up_to(n);
+    const OrderCandidate* half = best_up_to(n / 2);
+    if (now && half && now->score >= (1.0 - so.tolerance) * half->score) {
+      sel.scan_stopped_at = n;
+      break;
+    }
+  }
+  const OrderCandidate* best = best_up_to(top);
+  if (!best)
+    throw IdentificationError(
+        "--order auto: no candidate order up to " + std::to_string(top) +
+        " gives a stable one-step predictor on the held-out data; hint: check the inputs, or give --order N");
+  double limit = std::max((1.0 + so.tolerance) * best->score, kExactRatio);
+  int chosen = best->order;
+  for (int n : grid) {
+    const OrderCandidate& c = scored.at(n);
+    if (c.usable && c.score <= limit) {
+      chosen = n;
+      break;
+    }
+  }
+  // refine between the pick and the candidate below it
+  const auto at = std::find(grid.begin(), grid.end(), chosen);
+  const int below = at == grid.begin() ? 0 : *(at - 1);
+  for (int n = below + 1; n < chosen; ++n) {
+    const OrderCandidate& c = score(n);
+    if (c.usable && c.score < best->score) {
+      best = &c;
+      limit = std::max((1.0 + so.tolerance) * best->score, kExactRatio);
+    }
+    if (c.usable && c.score <= limit) {
+      chosen = n;
+      break;
+    }
+  }
+  sel.best_order = best->order;
+  sel.best_score = best->score;
+  sel.chosen_order = chosen;
+  std::ostringstream why;
+  why.precision(4);
+  const OrderCandidate& pick = scored.at(chosen);
+  if (chosen == best->order)
+    why << "order " << chosen << " has the lowest held-out score (" << pick.score << ") and no smaller order is within "
+        << 100.0 * so.tolerance << "% of it";
+  else
+    why << "order " << chosen << " is the smallest within " << 100.0 * so.tolerance << "% of the best (order "
+        << best->order << ", score " << best->score << "): score " << pick.score;
+  sel.reason = why.str();
+  for (auto& [n, c] : scored) sel.candidates.push_back(std::move(c));
+  return sel;
+}
+
+}  // namespace
+
 OkidResult Okid(const std::vector<Experiment>& experiments, const OkidOptions& options,
                 const std::vector<std::string>& input_names) {
   const int p = options.markov_parameters;
@@ -480,72 +863,63 @@ OkidResult Okid(const std::vector<Experiment>& experiments, const OkidOptions& o
   if (options.order < 0) throw OptionError("OKID: --order must be >= 1 or auto");
   CheckInputExcitation(experiments, input_names);
   OkidResult out;
+  out.gain = options.gain;
   out.observer_markov = EstimateObserverMarkov(experiments, p, options.least_squares);
   const int q = static_cast<int>(out.observer_markov.D.rows());
-  EraOptions era;
-  era.method = options.realization;
-  era.rows = options.hankel_rows > 0 ? options.hankel_rows : p;
-  era.cols = options.hankel_cols > 0 ? options.hankel_cols : p;
-  era.dc_blocks = options.dc_blocks;
-  era.dc_spacing = options.dc_spacing;
-  // G is recovered from p observer-gain Markov parameters: O_p must have full column rank, n <= p q.
-  era.max_order = options.max_order > 0 ? std::min(options.max_order, p * q) : p * q;
-  {
-    const int full = static_cast<int>(std::min<long long>(
-        static_cast<long long>(era.rows) * q, static_cast<long long>(era.cols) * out.observer_markov.D.cols()));
-    era.max_order = std::min(era.max_order, full - 1 > 0 ? full - 1 : 1);
-  }
+  const int m = static_cast<int>(out.observer_markov.D.cols());
+  RealizationPlan plan;
+  plan.gain = options.gain;
+  plan.weight_by_innovation = options.weight_by_innovation;
+  plan.p = p;
+  plan.era.method = options.realization;
+  plan.era.rows = options.hankel_rows > 0 ? options.hankel_rows : p;
+  plan.era.cols = options.hankel_cols > 0 ? options.hankel_cols : p;
+  plan.era.dc_blocks = options.dc_blocks;
+  plan.era.dc_spacing = options.dc_spacing;
+  // The largest order: what the Hankel matrix holds, and for the separate gain n <= p q (G is
+  // recovered from p observer-gain Markov parameters: O_p must have full column rank).
+  const int width = options.gain == GainRealization::kCombined ? m + q : m;
+  int max_order = static_cast<int>(
+      std::min<long long>(static_cast<long long>(plan.era.rows) * q, static_cast<long long>(plan.era.cols) * width));
+  if (options.gain == GainRealization::kSeparate) max_order = std::min(max_order, p * q);
+  if (options.max_order > 0) max_order = std::min(max_order, options.max_order);
+  plan.era.max_order = max_order;
   if (options.order > p * q) {
     throw OptionError("OKID: order " + std::to_string(options.order) + " exceeds p q = " + std::to_string(p * q) +
                       ", the most an observer from p Markov parameters can support; hint: increase --markov");
   }
-  out.system_markov = SystemMarkovParameters(out.observer_markov, EraMarkovCount(era));
-  const Realization real = RealizeEra(out.system_markov, options.order, era);
-  out.A = real.A;
-  out.B = real.B;
-  out.C = real.C;
-  out.D = real.D;
-  out.order = real.order;
-  out.hankel_singular_values = real.hankel_singular_values;
-  out.observer_gain_markov = ObserverGainMarkovParameters(out.observer_markov, p);
-  out.G = ObserverGainFromMarkov(out.A, out.C, out.observer_gain_markov);
-  out.observer_spectral_radius = (out.A + out.G * out.C).eigenvalues().cwiseAbs().maxCoeff();
+  int order = options.order;
+  if (order == 0) {
+    out.order_selection = SelectOrder(experiments, options, plan, max_order);
+    order = out.order_selection.chosen_order;
+  }
+  const Realizer r = MakeRealizer(out.observer_markov, plan);
+  const Candidate c = RealizeOrder(r, plan, order, m, q);
+  out.A = c.A;
+  out.B = c.B;
+  out.C = c.C;
+  out.D = c.D;
+  out.G = c.G;
+  out.order = order;
+  out.hankel_singular_values = c.hankel_singular_values;
+  out.system_markov = r.system_markov;
+  out.observer_gain_markov = r.gain_markov;
+  out.observer_spectral_radius = c.radius;
   if (!(out.observer_spectral_radius < 1.0)) {
-    // The identified innovations model x+ = A x + B u + K0 e, y = C x + D u + e, cov(e) = Re
-    // (K0 = -G) has a non-minimum-phase noise part. Its stochastic part has the covariances
-    // Q = K0 Re K0^T, S = K0 Re, R = Re; the stabilizing solution of the Riccati equation for them is
-    // the spectral factor with the same output spectrum whose predictor A - K C is stable (for a
-    // minimum-phase K0 it returns K0 itself). A small regularization makes the solution unique.
-    const Eigen::Index n = out.A.rows();
-    const Eigen::MatrixXd K0 = -out.G;
-    Eigen::MatrixXd Re = out.observer_markov.residual_covariance;
-    Re = 0.5 * (Re + Re.transpose());
-    const Eigen::MatrixXd In = Eigen::MatrixXd::Identity(n, n), Iq = Eigen::MatrixXd::Identity(q, q);
-    std::vector<Eigen::MatrixXd> candidates;
-    try {
-      const double eps = kRiccatiRegularization * Re.trace() / q + 1e-12;
-      candidates.push_back(
-          KalmanPredictorGain(out.A, out.C, K0 * Re * K0.transpose() + eps * In, Re + eps * Iq, K0 * Re));
-    } catch (const IdentificationError&) {
-    }
-    // A second candidate that does not trust G at all: the Kalman gain for process noise entering
-    // like the inputs, Q = B B^T (scaled inputs have unit variance), R = Re. Keep whichever predicts
-    // the identification data better one step ahead (the criterion OKID's regression minimizes).
-    try {
-      candidates.push_back(KalmanPredictorGain(out.A, out.C, out.B * out.B.transpose() + 1e-6 * In, Re + 1e-6 * Iq));
-    } catch (const IdentificationError&) {
-      if (candidates.empty()) throw;
-    }
+    // Keep whichever stabilizing gain predicts the identification data better one step ahead (the
+    // criterion OKID's regression minimizes).
+    const std::vector<Eigen::MatrixXd> gains =
+        FallbackGains(out.A, out.B, out.C, out.G, out.observer_markov.residual_covariance);
     std::size_t pick = 0;
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t c = 0; c < candidates.size(); ++c) {
-      const double e = OneStepMeanSquare(out.A, out.B, out.C, out.D, candidates[c], experiments, p);
+    for (std::size_t k = 0; k < gains.size(); ++k) {
+      const double e = OneStepMeanSquare(out.A, out.B, out.C, out.D, gains[k], experiments, p);
       if (e < best) {
         best = e;
-        pick = c;
+        pick = k;
       }
     }
-    out.G = -candidates[pick];
+    out.G = -gains[pick];
     out.observer_from_riccati = true;
   }
   out.K = -out.G;

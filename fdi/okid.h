@@ -41,6 +41,8 @@
 
 #include <Eigen/Dense>
 
+#include "fdi/order_selection.h"
+
 namespace helisim::fdi {
 
 /// One experiment (one log), never joined to another end to end. Columns are samples.
@@ -51,6 +53,17 @@ struct Experiment {
 
 enum class LeastSquaresMethod { kNormalEquations, kBlockedQr };
 enum class RealizationMethod { kEra, kEraDc };
+
+/// How the observer (predictor) gain is realized.
+/// - kCombined (default): the system and observer-gain Markov parameters together, M_k = [Y_k, Yo_k]
+///   (q x (m+q)), are realized by ONE Hankel matrix; B is the first m columns of the realized input
+///   matrix and G the last q (K = -G). The state then holds the modes the innovations drive (the
+///   disturbances a closed loop reacts to) as well as those the inputs drive.
+/// - kSeparate: the seed paper's eqs. 3.16-3.23: (A, B, C) from the system Markov parameters alone,
+///   then G = pinv(O) [Yo_1; ...; Yo_p]. Kept for comparison: on closed-loop data of an open-loop
+///   unstable plant the modes that only the disturbances excite are missing from (A, C), and the fitted
+///   G cannot reproduce the observer-gain Markov parameters.
+enum class GainRealization { kCombined, kSeparate };
 
 /// Options of the observer Markov parameter regression.
 struct LeastSquaresOptions {
@@ -104,26 +117,26 @@ struct Realization {
 /// Order at the largest gap of log10 singular values among orders 2..max_order:
 /// argmax_i (log sv_i - log sv_{i+1}), i = 2..min(max_order, size - 1) (values floored at 1e-15 sv_1).
 /// The gap after sv_1 is not a candidate: it measures how much the stiffest input-output channel
-/// dominates the Hankel matrix (on the helicopter, pedal to yaw rate, a near integrator with a large
-/// DC gain: sv 26.4, 1.5, 0.37, ...), not where the dynamics end, and an order-1 model of such a
-/// channel has no state left for the disturbance the observer must track. Order 1 is returned only
-/// when the Hankel matrix is numerically rank 1 (sv_2 < 1e-8 sv_1) or max_order < 2.
+/// dominates the Hankel matrix, not where the dynamics end. Order 1 is returned only when the Hankel
+/// matrix is numerically rank 1 (sv_2 < 1e-8 sv_1) or max_order < 2. Used by RealizeEra with
+/// order <= 0; Okid() chooses its order by held-out prediction error instead (SelectOrder).
 /// Throws IdentificationError if sv is empty or sv_1 == 0.
 int ChooseOrderLargestGap(const Eigen::VectorXd& singular_values, int max_order);
 
-/// ERA / ERA-DC from system Markov parameters Y[0..] (Y[0] = D). Uses the block Hankel matrices
-/// H(k)_{ij} = Y_{k+i+j+1}, i < rows, j < cols (needs Y.size() >= rows + cols + 1).
-/// ERA: H(0) = U S V^T truncated to n, A = S^-1/2 U^T H(1) V S^-1/2, B = (S^1/2 V^T)(:, 1:m),
+/// ERA / ERA-DC from Markov parameters Y[0..] (Y[0] the direct term, Y[k] = C A^{k-1} B, each q x w).
+/// Uses the block Hankel matrices H(k)_{ij} = Y_{k+i+j+1}, i < rows, j < cols (needs Y.size() >=
+/// rows + cols + 1).
+/// ERA: H(0) = U S V^T truncated to n, A = S^-1/2 U^T H(1) V S^-1/2, B = (S^1/2 V^T)(:, 1:w),
 ///      C = (U S^1/2)(1:q, :). The realization is balanced (equal observability and controllability
 ///      Gramians of the finite Hankel).
 /// ERA-DC (data correlation, Juang & Cooper 1988): R(k) = H(k) H(0)^T = P A^k Psi (alpha q square);
 ///      U(k) = block Hankel of R with (xi+1) x (xi+1) blocks U(k)_{ij} = R(k + (i+j) tau);
 ///      U(0) = Ur Sr Vr^T truncated to n, A = Sr^-1/2 Ur^T U(1) Vr Sr^-1/2, P_xi = Ur Sr^1/2,
-///      C = P_xi(1:q, :), B = (pinv(P_xi(1:alpha q, :)) H(0))(:, 1:m).
+///      C = P_xi(1:q, :), B = (pinv(P_xi(1:alpha q, :)) H(0))(:, 1:w).
 ///      With xi = 0 ERA-DC equals ERA up to a similarity transformation (A_dc = S^-1/2 A_era S^1/2),
 ///      so it only filters noise for xi >= 1, at the price of an SVD of size (xi+1) alpha q.
 /// order <= 0 chooses the order by ChooseOrderLargestGap(sv(H(0)), max_order); max_order <= 0 means
-/// min(rows q, cols m) - 1. The reported singular values are those of H(0) for both methods.
+/// min(rows q, cols w) - 1. The reported singular values are those of H(0) for both methods.
 /// Throws IdentificationError if the order exceeds the Hankel rank or Y is too short.
 struct EraOptions {
   RealizationMethod method = RealizationMethod::kEra;
@@ -139,6 +152,45 @@ struct EraOptions {
 int EraMarkovCount(const EraOptions& options);
 
 Realization RealizeEra(const std::vector<Eigen::MatrixXd>& Y, int order, const EraOptions& options);
+
+/// The decomposition behind RealizeEra, computed once, from which the realization of every order is
+/// read off: ERA's realizations are nested (order n keeps the leading n singular directions), so
+/// Realize(n) costs O(n^2 (q + w)) after the SVD (plus a pseudo-inverse for ERA-DC).
+///
+/// `column_weight` (w x w, empty = identity) multiplies every block column of the Hankel matrices
+/// before the SVD: it decides which directions are kept, not the units of the result. The input
+/// matrix is always returned for the unweighted Markov parameters: B = S^-1/2 U^T H(0)(:, 1:w) (ERA;
+/// for w = identity this is (S^1/2 V^T)(:, 1:w)), B = pinv(P_xi(1:alpha q, :)) H(0)(:, 1:w) (ERA-DC).
+class HankelRealizer {
+ public:
+  HankelRealizer(const std::vector<Eigen::MatrixXd>& Y, const EraOptions& options,
+                 const Eigen::MatrixXd& column_weight = Eigen::MatrixXd());
+  /// Singular values of the (weighted) H(0), descending.
+  const Eigen::VectorXd& hankel_singular_values() const { return sv_; }
+  /// min(alpha q, beta w).
+  int full_size() const { return full_; }
+  /// Largest order with a singular value (of H(0), or of U(0) for ERA-DC) above 1e-14 of the first.
+  int numerical_rank() const { return rank_; }
+  /// The realization of order n (1 <= n <= numerical_rank()); D = Y[0]. Throws IdentificationError
+  /// naming the order otherwise.
+  Realization Realize(int n) const;
+
+ private:
+  RealizationMethod method_;
+  Eigen::Index q_ = 0, w_ = 0, aq_ = 0;
+  int full_ = 0, rank_ = 0;
+  Eigen::VectorXd sv_;     // of the weighted H(0)
+  Eigen::VectorXd s_;      // the values the truncation uses (sv_ for ERA, those of U(0) for ERA-DC)
+  Eigen::MatrixXd shift_;  // U^T H(1) V (ERA) or Ur^T U(1) Vr (ERA-DC), leading block used
+  Eigen::MatrixXd input_;  // U^T H(0)(:, 1:w) (ERA) or H(0)(:, 1:w) (ERA-DC), unweighted
+  Eigen::MatrixXd left_;   // U (ERA, first q rows kept) or Ur (ERA-DC, first alpha q rows kept)
+  Eigen::MatrixXd D_;
+};
+
+/// The combined sequence of kCombined: M_0 = [D, 0], M_k = [Y_k, Yo_k] (q x (m+q)), k = 1..count,
+/// from SystemMarkovParameters and ObserverGainMarkovParameters. Its realization has input matrix
+/// [B, G] (G = -K). Returns count + 1 matrices.
+std::vector<Eigen::MatrixXd> CombinedMarkovParameters(const ObserverMarkovParameters& obs, int count);
 
 /// Observer gain G = pinv(O) [Yo_1; ...; Yo_k], O = [C; C A; ...; C A^{k-1}], k = Yo.size(), in the
 /// coordinates of (A, C). Returns G (n x q); the predictor gain is K = -G.
@@ -157,17 +209,44 @@ Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::Matri
 Eigen::MatrixXd KalmanPredictorGain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, const Eigen::MatrixXd& Q,
                                     const Eigen::MatrixXd& R, const Eigen::MatrixXd& S);
 
+/// Options of the automatic order (OkidOptions::order <= 0).
+///
+/// The rule: the last `holdout_fraction` of every experiment is held out; the observer Markov
+/// parameters are fitted on the rest; every candidate order n is realized from them (the same
+/// realization and gain method as the final model) and scored by the one-step prediction error of its
+/// own predictor x+ = (A - K C) x + (B - K D) u + K y, y^ = C x + D u on the held-out samples (started
+/// from x = 0 early enough in the fit part that the start is forgotten, rho(A - K C)^W < 1e-8):
+/// score(n) = geometric mean over the outputs i of var(e_i) / var(y_i), each ratio floored at 1e-9
+/// (counted as exact). A candidate whose predictor is unstable even after the fallback of OkidResult
+/// (the better fallback gain on the held-out score) is unusable. The chosen order is the smallest whose
+/// score is within `tolerance` (relative) of the best: score(n) <= (1 + tolerance) min score. The final
+/// model is then identified on all the data at that order.
+/// Candidates: every order 1..24, then steps of about 12% up to the largest order the Hankel matrix
+/// supports; from order 48 on the scan stops once doubling the order no longer lowers the best score
+/// by more than the tolerance (best(n) >= (1 - tolerance) best(n/2)). After the pick, the orders between
+/// it and the next smaller candidate are scored too and the smallest within the tolerance is taken.
+struct OrderSelectionOptions {
+  double holdout_fraction = 0.25;  ///< in (0, 0.5]
+  double tolerance = 0.02;         ///< relative, >= 0
+};
+
 /// Options of the whole OKID chain.
 struct OkidOptions {
   int markov_parameters = 20;  ///< p
-  int order = 0;               ///< n; <= 0: at the largest gap of the Hankel singular values
-  int max_order = 0;           ///< upper bound for the automatic order; <= 0: min(alpha q, beta m) - 1, and <= p q
+  int order = 0;               ///< n; <= 0: chosen by held-out prediction error (OrderSelectionOptions)
+  int max_order = 0;           ///< upper bound for the automatic order; <= 0: what the Hankel matrix supports
   int hankel_rows = 0;         ///< alpha (block rows); <= 0: p
   int hankel_cols = 0;         ///< beta (block columns); <= 0: p
   RealizationMethod realization = RealizationMethod::kEra;
+  GainRealization gain = GainRealization::kCombined;
+  /// kCombined only: weight the observer-gain columns of the Hankel matrix by Re^1/2 (Re the regression's
+  /// residual covariance), so that the SVD ranks states by the output energy they carry when driven by
+  /// unit-variance inputs and by innovations of their true size. false: [Y_k, Yo_k] as they are.
+  bool weight_by_innovation = true;
   int dc_blocks = 1;   ///< ERA-DC xi = zeta
-  int dc_spacing = 1;  ///< ERA-DC tau
+  int dc_spacing = 1;  ///< tau, ERA-DC only
   LeastSquaresOptions least_squares;
+  OrderSelectionOptions order_selection;
 };
 
 /// Result of Okid(): the model in the data's (already scaled) coordinates.
@@ -177,24 +256,29 @@ struct OkidResult {
   Eigen::MatrixXd K;  ///< n x q predictor gain, K = -G
   Eigen::VectorXd hankel_singular_values;
   int order = 0;
+  GainRealization gain = GainRealization::kCombined;
   ObserverMarkovParameters observer_markov;
   std::vector<Eigen::MatrixXd> system_markov;         ///< Y_0..Y_{EraMarkovCount}
-  std::vector<Eigen::MatrixXd> observer_gain_markov;  ///< Yo_1..Yo_p
-  /// Spectral radius of A + G C from pinv(O) [Yo]. On (nearly) noise-free data the observer Markov
-  /// parameters are not unique (q p > n) and the minimum-norm solution need not correspond to an
-  /// observer of order n, so this G can give an unstable observer (it also happens on noisy closed-loop
-  /// data when the realization lacks the disturbance modes). Then (and only then) `observer_from_riccati`
-  /// is set and G is replaced by the better, in one-step mean square error on the identification data,
-  /// of two stabilizing Kalman gains of the identified (A, C), Re = regression residual covariance:
+  std::vector<Eigen::MatrixXd> observer_gain_markov;  ///< Yo_1..Yo_{EraMarkovCount} (kSeparate uses the first p)
+  /// Spectral radius of A + G C as realized (kCombined) or from pinv(O) [Yo] (kSeparate). On (nearly)
+  /// noise-free data the observer Markov parameters are not unique (q p > n) and the minimum-norm
+  /// solution need not correspond to an observer of order n, so this G can give an unstable observer
+  /// (it also happens on noisy closed-loop data when the realization lacks the disturbance modes).
+  /// Then (and only then) `observer_from_riccati` is set and G is replaced by the better, in one-step
+  /// mean square error on the identification data, of two stabilizing Kalman gains of the identified
+  /// (A, C), Re = regression residual covariance:
   /// (a) the spectral factor of the identified noise model: Riccati with Q = K0 Re K0^T, S = K0 Re,
-  ///     R = Re (K0 = -G from pinv(O)), which keeps the noise spectrum and makes A - K C stable;
+  ///     R = Re (K0 = -G as realized), which keeps the noise spectrum and makes A - K C stable;
   /// (b) process noise entering like the inputs: Q = B B^T + 1e-6 I, R = Re + 1e-6 I.
   double observer_spectral_radius = 0.0;
   bool observer_from_riccati = false;
+  /// The automatic order's record (empty candidates if the order was given).
+  OrderSelection order_selection;
 };
 
 /// The whole chain on data already preprocessed (offset removed, scaled): regression, recursions,
-/// ERA/ERA-DC, observer gain (with the Riccati fallback described at OkidResult).
+/// ERA/ERA-DC with the combined or separate gain, the observer gain fallback described at
+/// OkidResult, and with order <= 0 the automatic order (OrderSelectionOptions).
 /// `input_names` is only used in error messages.
 OkidResult Okid(const std::vector<Experiment>& experiments, const OkidOptions& options,
                 const std::vector<std::string>& input_names = {});

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -40,9 +41,13 @@ struct IdentifyArgs {
   std::string out;
   std::string plots;
   std::string realization = "era";
+  std::string observer_gain = "combined";
+  double holdout = 0.25;
+  double order_tolerance = 0.02;
   double offset_window = 0.0;
   std::string method = "okid";
-  std::string decimate = "1";
+  std::string decimate = "auto";
+  bool keep_poor_fit = false;
 };
 
 // --decimate: "N" for every output, or "name:N,name:N" per output (the others 1).
@@ -74,18 +79,84 @@ std::vector<int> ParseDecimation(const std::string& spec, const std::vector<std:
   return d;
 }
 
-// Keeps every n-th sample (from the first used row).
-fdi::Experiment Decimated(const fdi::Experiment& e, int n) {
-  if (n == 1) return e;
-  const Eigen::Index cols = (e.u.cols() + n - 1) / n;
+// Keeps every n-th sample from row `phase` (< n) on.
+fdi::Experiment Decimated(const fdi::Experiment& e, int n, Eigen::Index phase = 0) {
+  if (n == 1 && phase == 0) return e;
+  const Eigen::Index cols = e.u.cols() > phase ? (e.u.cols() - phase + n - 1) / n : 0;
   fdi::Experiment d;
   d.u.resize(e.u.rows(), cols);
   d.y.resize(e.y.rows(), cols);
   for (Eigen::Index k = 0; k < cols; ++k) {
-    d.u.col(k) = e.u.col(k * n);
-    d.y.col(k) = e.y.col(k * n);
+    d.u.col(k) = e.u.col(phase + k * n);
+    d.y.col(k) = e.y.col(phase + k * n);
   }
   return d;
+}
+
+// How a logged channel is sampled: a fresh sample every `period` rows from row `phase` (< period) of
+// the used range on. period 1: every row is fresh (or nothing says otherwise).
+struct Hold {
+  int period = 1;
+  Eigen::Index phase = 0;
+  std::string source;    // the fresh flag column, or "repeated values"
+  double regular = 1.0;  // fraction of the gaps between fresh samples equal to `period`
+  std::string Describe() const {
+    std::ostringstream os;
+    os << "a fresh sample every " << period << " rows from row " << phase << " (" << source;
+    if (regular < 0.999) os << ", " << std::fixed << std::setprecision(0) << 100.0 * regular << "% of gaps regular";
+    os << ")";
+    return os.str();
+  }
+};
+
+// The held-channel rule. A channel <group>_<axis> whose log has the column <group>_new (gps_new for
+// gps_x..gps_vz, mag_new, baro_new for baro_alt, sonar_new for sonar) is fresh where that flag is
+// set: the period is the median gap between fresh rows, the phase the first fresh row. Without a
+// flag, a channel whose value changes only every d > 1 rows (the most common gap between changes,
+// and at least 90% of the gaps a multiple of it, over at least 10 changes) holds its samples for d
+// rows, fresh where it changes. Anything else is fresh at every row.
+Hold HoldOf(const logs::LogTable& table, const std::string& name, const logs::RowRange& range) {
+  Hold h;
+  const std::string group = name.substr(0, name.find('_'));
+  const std::string flag = group + "_new";
+  std::vector<Eigen::Index> fresh;
+  if (flag != name && table.Has(flag)) {
+    const Eigen::RowVectorXd f = table.Columns({flag}, range).row(0);
+    for (Eigen::Index k = 0; k < f.size(); ++k)
+      if (f(k) != 0.0) fresh.push_back(k);
+    h.source = flag;
+    if (fresh.size() < 3) return Hold{};  // never updated within the range: nothing to go by
+  } else {
+    const Eigen::RowVectorXd v = table.Columns({name}, range).row(0);
+    for (Eigen::Index k = 1; k < v.size(); ++k)
+      if (v(k) != v(k - 1)) fresh.push_back(k);
+    if (fresh.size() < 11) return Hold{};
+    std::map<Eigen::Index, long> gaps;
+    for (std::size_t i = 1; i < fresh.size(); ++i) ++gaps[fresh[i] - fresh[i - 1]];
+    Eigen::Index d = 1;
+    long most = 0;
+    for (const auto& [g, c] : gaps)
+      if (c > most) most = c, d = g;
+    long multiples = 0;
+    for (const auto& [g, c] : gaps)
+      if (g % d == 0) multiples += c;
+    if (d < 2 || multiples < 0.9 * static_cast<double>(fresh.size() - 1)) return Hold{};
+    h.source = "repeated values";
+    h.period = static_cast<int>(d);
+    h.phase = fresh.front() % d;
+    h.regular = static_cast<double>(gaps[d]) / static_cast<double>(fresh.size() - 1);
+    return h;
+  }
+  std::vector<Eigen::Index> gaps;
+  for (std::size_t i = 1; i < fresh.size(); ++i) gaps.push_back(fresh[i] - fresh[i - 1]);
+  std::vector<Eigen::Index> sorted = gaps;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const Eigen::Index period = sorted[sorted.size() / 2];
+  if (period < 2) return Hold{};
+  h.period = static_cast<int>(period);
+  h.phase = fresh.front() % period;
+  h.regular = static_cast<double>(std::count(gaps.begin(), gaps.end(), period)) / static_cast<double>(gaps.size());
+  return h;
 }
 
 struct ValidateArgs {
@@ -103,6 +174,7 @@ struct LoadedLog {
   Eigen::RowVectorXd t;
   double dt = 0.0;
   fdi::SourceRange source;
+  std::vector<Hold> holds;  // per output
 };
 
 LoadedLog LoadLog(const std::string& path, const std::vector<std::string>& inputs,
@@ -125,6 +197,7 @@ LoadedLog LoadLog(const std::string& path, const std::vector<std::string>& input
   l.data.y = table.Columns(outputs, range);
   l.t = table.Columns({"t"}, range).row(0);
   l.source = {path, l.t(0), l.t(l.t.size() - 1)};
+  for (const auto& n : outputs) l.holds.push_back(HoldOf(table, n, range));
   return l;
 }
 
@@ -198,6 +271,31 @@ void PrintFitTable(std::ostream& os, const std::vector<const fdi::StateSpaceMode
          << "   " << Pct(m->fit[i].k10_vaf) << "   " << Pct(m->fit[i].k50_vaf) << "\n";
 }
 
+// The candidates of --order auto with their held-out scores, and why the order was picked.
+void PrintOrderTable(std::ostream& os, const fdi::StateSpaceModel& m) {
+  const fdi::OrderSelection& s = m.identification.order_selection;
+  os << "  order choice: " << s.rule << " (" << s.holdout_samples << " held-out samples";
+  if (s.scan_stopped_at > 0)
+    os << "; the scan stopped at order " << s.scan_stopped_at << ": doubling the order no longer lowered the best "
+       << "score by more than the tolerance";
+  os << ")\n";
+  os << "    order     score  observer |eig|  held-out one-step VAF %:";
+  for (const auto& name : m.outputs) os << " " << std::setw(9) << name.substr(0, 9);
+  os << "\n";
+  for (const auto& c : s.candidates) {
+    os << "    " << std::setw(5) << c.order << "  ";
+    if (c.usable) {
+      os << std::setw(8) << std::setprecision(4) << c.score << "  " << std::setw(14) << std::setprecision(3)
+         << c.observer_radius << "                          ";
+      for (double v : c.holdout_vaf) os << " " << Pct(v).substr(0) << "  ";
+    } else {
+      os << "       -  unusable (no stable predictor)";
+    }
+    os << (c.order == s.chosen_order ? "  <- chosen" : "") << (c.order == s.best_order ? "  (best)" : "") << "\n";
+  }
+  os << std::setprecision(6) << "  " << s.reason << "\n";
+}
+
 int RunIdentify(const IdentifyArgs& a) {
   const std::vector<std::string> inputs = logs::SplitNames(a.inputs);
   const std::vector<std::string> outputs = logs::SplitNames(a.outputs);
@@ -221,6 +319,17 @@ int RunIdentify(const IdentifyArgs& a) {
   } else {
     throw fdi::OptionError("--realization must be 'era' or 'era-dc', got '" + a.realization + "'");
   }
+  if (a.observer_gain == "combined" || a.observer_gain == "combined-unweighted") {
+    opt.okid.gain = fdi::GainRealization::kCombined;
+    opt.okid.weight_by_innovation = a.observer_gain == "combined";
+  } else if (a.observer_gain == "separate") {
+    opt.okid.gain = fdi::GainRealization::kSeparate;
+  } else {
+    throw fdi::OptionError("--observer-gain must be 'combined', 'combined-unweighted' or 'separate', got '" +
+                           a.observer_gain + "'");
+  }
+  opt.okid.order_selection.holdout_fraction = a.holdout;
+  opt.okid.order_selection.tolerance = a.order_tolerance;
   opt.offset_window_s = a.offset_window;
   const std::optional<double> from = a.has_from ? std::optional<double>(a.from) : std::nullopt;
   const std::optional<double> to = a.has_to ? std::optional<double>(a.to) : std::nullopt;
@@ -248,41 +357,97 @@ int RunIdentify(const IdentifyArgs& a) {
   if (a.method != "okid" && a.method != "arx")
     throw fdi::OptionError("--method must be 'okid' or 'arx', got '" + a.method + "'");
   const bool arx = a.method == "arx";
-  const std::vector<int> decim = ParseDecimation(a.decimate, outputs);
-  if (!a.per_output && std::any_of(decim.begin(), decim.end(), [&](int d) { return d != decim[0]; }))
-    throw fdi::OptionError("--decimate per output needs --per-output (one model runs at one rate)");
-  // each output at its own rate: one identification per distinct decimation factor
-  auto experiments = [&](int n, const std::vector<Eigen::Index>& rows) {
+  // Each output's rate. --decimate auto (the default): a channel that holds its samples (HoldOf) is
+  // identified at its own rate, on its fresh rows only; one model on several outputs runs at the
+  // slowest of their rates. --decimate N or name:N: as given.
+  struct Rate {
+    int n = 1;
+    std::vector<Eigen::Index> phase;  // per log
+    std::string reason;
+  };
+  const bool automatic = a.decimate == "auto";
+  const std::vector<int> given = automatic ? std::vector<int>(outputs.size(), 1) : ParseDecimation(a.decimate, outputs);
+  std::vector<Rate> rates(outputs.size());
+  std::vector<std::string> notes;
+  for (std::size_t j = 0; j < outputs.size(); ++j) {
+    const Hold& h0 = logs.front().holds[j];
+    for (const auto& l : logs)
+      if (l.holds[j].period != h0.period)
+        throw fdi::OptionError(outputs[j] + " holds its samples for " + std::to_string(h0.period) + " rows in " +
+                               logs.front().source.file + " but " + std::to_string(l.holds[j].period) + " in " +
+                               l.source.file + "; hint: give its rate with --decimate " + outputs[j] + ":N");
+    Rate& r = rates[j];
+    if (automatic) {
+      r.n = h0.period;
+      for (const auto& l : logs) r.phase.push_back(l.holds[j].phase);
+      if (h0.period > 1) r.reason = outputs[j] + " holds its samples: " + h0.Describe();
+    } else {
+      r.n = given[j];
+      r.phase.assign(logs.size(), 0);
+      if (r.n > 1) r.reason = "--decimate " + a.decimate;
+      if (h0.period > r.n)
+        notes.push_back("warning: " + outputs[j] + " holds its samples (" + h0.Describe() + ") but --decimate " +
+                        a.decimate + " identifies it every " + std::to_string(r.n) +
+                        " rows: its fit counts held samples, which any model predicts (use --decimate auto)");
+    }
+  }
+  if (!a.per_output) {
+    // one model runs at one rate: the slowest of its outputs', on the rows where that output is fresh
+    Rate one = rates[0];
+    for (const Rate& r : rates)
+      if (r.n > one.n) one = r;
+    for (std::size_t j = 0; j < outputs.size(); ++j) {
+      if (one.n % rates[j].n != 0)
+        throw fdi::OptionError(
+            "one model runs at one rate, but its outputs hold their samples for " + std::to_string(one.n) + " and " +
+            std::to_string(rates[j].n) + " rows (" + outputs[j] +
+            "); hint: --per-output (each output at its own rate), or --decimate N for the whole model");
+      for (std::size_t l = 0; l < logs.size(); ++l)
+        if (rates[j].n > 1 && (one.phase[l] - rates[j].phase[l]) % rates[j].n != 0)
+          notes.push_back("note: " + outputs[j] + " is not fresh on the rows of the model's rate in " +
+                          logs[l].source.file + " (its fresh rows are " +
+                          std::to_string((one.phase[l] - rates[j].phase[l] + rates[j].n) % rates[j].n) +
+                          " rows earlier)");
+    }
+    if (one.n > 1 && automatic) one.reason = "one model runs at its slowest output's rate: " + one.reason;
+    rates.assign(outputs.size(), one);
+  }
+  auto experiments = [&](const Rate& rate, const std::vector<Eigen::Index>& rows) {
     std::vector<fdi::Experiment> out;
-    for (const auto& e : data) {
+    for (std::size_t l = 0; l < data.size(); ++l) {
+      const fdi::Experiment& e = data[l];
       fdi::Experiment sub{e.u, Eigen::MatrixXd(static_cast<Eigen::Index>(rows.size()), e.y.cols())};
       for (std::size_t i = 0; i < rows.size(); ++i) sub.y.row(static_cast<Eigen::Index>(i)) = e.y.row(rows[i]);
-      out.push_back(Decimated(sub, n));
+      out.push_back(Decimated(sub, rate.n, rate.phase[l]));
     }
     return out;
   };
   fdi::Bank bank;
   std::vector<fdi::OkidResult> details;
+  auto record_rate = [&](fdi::StateSpaceModel& m, const Rate& r) {
+    m.identification.decimation = r.n;
+    m.identification.rate_reason = r.reason;
+  };
   if (a.per_output) {
     bank.models.resize(outputs.size());
     details.resize(outputs.size());
     for (std::size_t j = 0; j < outputs.size(); ++j) {
-      const std::vector<fdi::Experiment> ex = experiments(decim[j], {static_cast<Eigen::Index>(j)});
+      const std::vector<fdi::Experiment> ex = experiments(rates[j], {static_cast<Eigen::Index>(j)});
       if (arx) {
-        bank.models[j] = fdi::IdentifyArxModel(ex, dt * decim[j], inputs, {outputs[j]}, opt, sources);
+        bank.models[j] = fdi::IdentifyArxModel(ex, dt * rates[j].n, inputs, {outputs[j]}, opt, sources);
       } else {
-        bank.models[j] = fdi::IdentifyModel(ex, dt * decim[j], inputs, {outputs[j]}, opt, sources, &details[j]);
+        bank.models[j] = fdi::IdentifyModel(ex, dt * rates[j].n, inputs, {outputs[j]}, opt, sources, &details[j]);
       }
+      record_rate(bank.models[j], rates[j]);
     }
-    fdi::WriteBankFile(bank, a.out);
   } else {
     details.resize(1);
     std::vector<Eigen::Index> all;
     for (std::size_t j = 0; j < outputs.size(); ++j) all.push_back(static_cast<Eigen::Index>(j));
-    const std::vector<fdi::Experiment> ex = experiments(decim[0], all);
-    bank.models.push_back(arx ? fdi::IdentifyArxModel(ex, dt * decim[0], inputs, outputs, opt, sources)
-                              : fdi::IdentifyModel(ex, dt * decim[0], inputs, outputs, opt, sources, &details[0]));
-    fdi::WriteModelFile(bank.models[0], a.out);
+    const std::vector<fdi::Experiment> ex = experiments(rates[0], all);
+    bank.models.push_back(arx ? fdi::IdentifyArxModel(ex, dt * rates[0].n, inputs, outputs, opt, sources)
+                              : fdi::IdentifyModel(ex, dt * rates[0].n, inputs, outputs, opt, sources, &details[0]));
+    record_rate(bank.models[0], rates[0]);
   }
 
   std::ostream& os = std::cout;
@@ -290,27 +455,32 @@ int RunIdentify(const IdentifyArgs& a) {
     os << "helisim identify: ARX by least squares (the observer Markov parameters without the realization), p = "
        << a.markov;
   else
-    os << "helisim identify: OKID with " << (a.realization == "era" ? "ERA" : "ERA-DC") << ", p = " << a.markov;
+    os << "helisim identify: OKID with " << (a.realization == "era" ? "ERA" : "ERA-DC") << " and the "
+       << a.observer_gain << " observer gain, p = " << a.markov;
   os << ", " << logs.size() << " experiment(s), " << samples << " samples, dt = " << dt << " s\n";
   for (const auto& s : sources) os << "  log " << s.file << ": t = " << s.from_s << " .. " << s.to_s << " s\n";
+  for (const auto& n : notes) os << "  " << n << "\n";
   for (std::size_t k = 0; k < bank.models.size(); ++k) {
     const auto& m = bank.models[k];
     const auto& d = details[k];
+    const std::string which = a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model");
+    if (m.identification.decimation > 1)
+      os << which << ": identified every " << m.identification.decimation << " rows (dt = " << m.dt
+         << " s) and scored on those rows only, where its outputs are fresh: " << m.identification.rate_reason << "\n";
     if (arx) {
-      os << (a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model")) << ": ARX order "
-         << a.markov << " (state dimension " << m.order << "), dt = " << m.dt << " s\n";
+      os << which << ": ARX order " << a.markov << " (state dimension " << m.order << "), dt = " << m.dt << " s\n";
       continue;
     }
-    os << (a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model")) << ": order " << m.order
-       << (a.order == "auto" ? " (largest gap of the Hankel singular values)" : " (given)") << ", dt = " << m.dt
-       << " s, regression rank " << d.observer_markov.regression_rank << " of " << d.observer_markov.regression_size
-       << ", observer |eig| max " << std::setprecision(4) << (m.A - m.K * m.C).eigenvalues().cwiseAbs().maxCoeff()
-       << std::setprecision(6) << "\n";
+    os << which << ": order " << m.order << (a.order == "auto" ? " (automatic, held-out prediction error)" : " (given)")
+       << ", dt = " << m.dt << " s, regression rank " << d.observer_markov.regression_rank << " of "
+       << d.observer_markov.regression_size << ", observer |eig| max " << std::setprecision(4)
+       << (m.A - m.K * m.C).eigenvalues().cwiseAbs().maxCoeff() << std::setprecision(6) << "\n";
     if (d.observer_from_riccati)
-      os << "  note: the gain from the observer Markov parameters gave an unstable observer (spectral radius "
+      os << "  note: the realized observer gain gave an unstable observer (spectral radius "
          << d.observer_spectral_radius
          << "; typical of nearly noise-free data); K is a stabilizing Kalman predictor "
             "gain of the identified (A, C) instead\n";
+    if (!m.identification.order_selection.candidates.empty()) PrintOrderTable(os, m);
     os << "  Hankel singular values:";
     for (Eigen::Index i = 0; i < std::min<Eigen::Index>(m.hankel_singular_values.size(), m.order + 4); ++i)
       os << (i == m.order ? " |" : "") << " " << std::setprecision(4) << m.hankel_singular_values(i);
@@ -325,11 +495,20 @@ int RunIdentify(const IdentifyArgs& a) {
   for (const auto* m : ptrs)
     for (std::size_t i = 0; i < m->outputs.size(); ++i)
       if (!(m->fit[i].one_step_vaf >= 0.0)) poor += (poor.empty() ? "" : ", ") + m->outputs[i];  // NaN too
-  if (!poor.empty())
-    std::cerr << "helisim identify: warning: one-step VAF below 0 (or undefined) on the identification data itself for "
-              << poor
-              << ": the model predicts worse than the mean. Too few samples per regressor, inputs that barely move, "
-                 "or the wrong inputs; use more data, a smaller --markov, or check the inputs (the file is written).\n";
+  if (!poor.empty()) {
+    const std::string what =
+        "the one-step VAF is below 0 (or undefined) on the identification data itself for " + poor +
+        ": the model predicts its own data worse than their mean. Try more or longer logs, a smaller --markov, the "
+        "inputs that actually drive " +
+        (poor.find(',') == std::string::npos ? "this output" : "these outputs") + ", or a given --order";
+    if (!a.keep_poor_fit)
+      throw fdi::IdentificationError(what + "; nothing was written (--keep-poor-fit writes it anyway)");
+    std::cerr << "helisim identify: warning: " << what << " (written because of --keep-poor-fit).\n";
+  }
+  if (a.per_output)
+    fdi::WriteBankFile(bank, a.out);
+  else
+    fdi::WriteModelFile(bank.models[0], a.out);
   os << "wrote " << (a.per_output ? "bank" : "model") << " " << a.out << "\n";
 
   if (!a.plots.empty()) {
@@ -348,9 +527,10 @@ int RunIdentify(const IdentifyArgs& a) {
                          a.per_output
                              ? Eigen::MatrixXd(logs.front().data.y.row(static_cast<Eigen::Index>(&m - &bank.models[0])))
                              : logs.front().data.y};
-      const int n = decim[a.per_output ? static_cast<std::size_t>(&m - &bank.models[0]) : 0];
-      Eigen::RowVectorXd t0(Decimated({logs.front().t, logs.front().t}, n).u);
-      SavePredictionPlot(m, Decimated(e0, n), t0, "one-step prediction on " + logs.front().source.file, p);
+      const Rate& r = rates[a.per_output ? static_cast<std::size_t>(&m - &bank.models[0]) : 0];
+      Eigen::RowVectorXd t0(Decimated({logs.front().t, logs.front().t}, r.n, r.phase[0]).u);
+      SavePredictionPlot(m, Decimated(e0, r.n, r.phase[0]), t0, "one-step prediction on " + logs.front().source.file,
+                         p);
       os << "wrote " << p << "\n";
     }
   }
@@ -375,12 +555,34 @@ int RunValidate(const ValidateArgs& a) {
   bool all_white = true;
   for (std::size_t k = 0; k < bank.models.size(); ++k) {
     const auto& m = bank.models[k];
-    const LoadedLog l = LoadLog(a.log, m.inputs, m.outputs, from, to);
-    if (std::abs(l.dt - m.dt) > 1e-3 * m.dt) {
+    LoadedLog l = LoadLog(a.log, m.inputs, m.outputs, from, to);
+    // a model at a multiple n of the log's period (a held channel's own rate) is scored every n rows,
+    // on the rows where its outputs are fresh
+    const long n = std::lround(m.dt / l.dt);
+    if (n < 1 || std::abs(static_cast<double>(n) * l.dt - m.dt) > 1e-3 * m.dt) {
       std::ostringstream e;
       e << a.log << ": sample period " << l.dt << " s, the model was identified at " << m.dt
         << " s; hint: resample the log";
       throw InputError(e.str());
+    }
+    if (n > 1) {
+      Eigen::Index phase = 0;
+      std::string how = "no output of it holds its samples for " + std::to_string(n) + " rows here: from row 0";
+      for (const Hold& h : l.holds)
+        if (h.period == n) {
+          phase = h.phase;
+          how = h.Describe();
+          break;
+        }
+      l.data = Decimated(l.data, static_cast<int>(n), phase);
+      l.t = Decimated({l.t, l.t}, static_cast<int>(n), phase).u.row(0);
+      os << "  (model of " << m.outputs[0] << (m.outputs.size() > 1 ? ", ..." : "") << " at dt = " << m.dt
+         << " s: scored every " << n << " rows, on its fresh samples only: " << how << ")\n";
+    } else {
+      for (std::size_t i = 0; i < m.outputs.size(); ++i)
+        if (l.holds[i].period > 1)
+          os << "  (warning: " << m.outputs[i] << " holds its samples here, " << l.holds[i].Describe()
+             << ", but the model runs at every row: its fit counts held samples, which any model predicts)\n";
     }
     const int needed = fdi::FitWarmup(m, 50) + a.lags + 2;
     if (l.data.u.cols() < needed)
@@ -451,11 +653,24 @@ void RegisterIdentify(CLI::App& app, int& exit_code) {
       "--method", args->method,
       "okid (default) or arx: the ARX baseline of the seed paper's Table 5 (least squares, no realization)");
   cmd->add_option("--decimate", args->decimate,
-                  "keep every N-th row: N for all outputs, or name:N,... per output with --per-output (e.g. "
-                  "gps_x:10,mag_x:2 for sensors slower than the log; the model's dt becomes N dt)");
+                  "auto (default): a channel that holds its samples (its <group>_new flag, or runs of repeated "
+                  "values) is identified at its own rate on its fresh rows; or keep every N-th row: N for all "
+                  "outputs, or name:N,... per output with --per-output (the model's dt becomes N dt)");
+  cmd->add_flag("--keep-poor-fit", args->keep_poor_fit,
+                "write the model even if it predicts its own identification data worse than their mean (by default "
+                "an error, exit 2)");
   cmd->add_option("--out", args->out, "model (or bank) YAML file to write")->required();
   cmd->add_option("--plots", args->plots, "directory for PNG plots");
   cmd->add_option("--realization", args->realization, "era (default) or era-dc");
+  cmd->add_option("--observer-gain", args->observer_gain,
+                  "combined (default: system and observer-gain Markov parameters realized by one Hankel matrix, "
+                  "the gain columns weighted by the innovations' size), combined-unweighted, or separate (the "
+                  "seed paper's G = pinv(O) [Yo], for comparison)");
+  cmd->add_option("--holdout", args->holdout,
+                  "--order auto: fraction of every log held out to score the candidate orders (default 0.25)");
+  cmd->add_option("--order-tolerance", args->order_tolerance,
+                  "--order auto: smallest order whose held-out score is within this fraction of the best (default "
+                  "0.02)");
   cmd->add_option("--offset-window", args->offset_window,
                   "operating point = mean over the first S seconds of each log (default 0: mean over all data)");
   cmd->callback([args, f, t, &exit_code] {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -17,6 +18,9 @@ namespace helisim::fdi {
 namespace {
 
 // ---------- writing ----------
+
+bool IsEmpty(const IdentificationRecord& r);
+void EmitIdentification(YAML::Emitter& out, const IdentificationRecord& r);
 
 void EmitVector(YAML::Emitter& out, const Eigen::VectorXd& v) {
   out << YAML::Flow << YAML::BeginSeq;
@@ -93,8 +97,102 @@ void EmitModel(YAML::Emitter& out, const StateSpaceModel& m) {
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
+  if (!IsEmpty(m.identification)) {
+    out << YAML::Key << "identification" << YAML::Value;
+    EmitIdentification(out, m.identification);
+  }
   out << YAML::EndMap;
 }
+
+// ---------- the identification record: key `identification` (optional) ----------
+
+bool IsEmpty(const IdentificationRecord& r) {
+  return r.realization.empty() && r.observer_gain.empty() && r.decimation == 1 && r.rate_reason.empty() &&
+         r.order_selection.candidates.empty();
+}
+
+void EmitIdentification(YAML::Emitter& out, const IdentificationRecord& r) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "realization" << YAML::Value << YAML::DoubleQuoted << r.realization;
+  out << YAML::Key << "observer_gain" << YAML::Value << YAML::DoubleQuoted << r.observer_gain;
+  out << YAML::Key << "decimation" << YAML::Value << r.decimation;
+  out << YAML::Key << "rate_reason" << YAML::Value << YAML::DoubleQuoted << r.rate_reason;
+  const OrderSelection& s = r.order_selection;
+  if (!s.candidates.empty()) {
+    out << YAML::Key << "order_selection" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "rule" << YAML::Value << YAML::DoubleQuoted << s.rule;
+    out << YAML::Key << "holdout_fraction" << YAML::Value << common::FormatDouble(s.holdout_fraction);
+    out << YAML::Key << "tolerance" << YAML::Value << common::FormatDouble(s.tolerance);
+    out << YAML::Key << "holdout_samples" << YAML::Value << s.holdout_samples;
+    out << YAML::Key << "scan_stopped_at" << YAML::Value << s.scan_stopped_at;
+    out << YAML::Key << "best_order" << YAML::Value << s.best_order;
+    out << YAML::Key << "best_score" << YAML::Value << common::FormatDouble(s.best_score);
+    out << YAML::Key << "chosen_order" << YAML::Value << s.chosen_order;
+    out << YAML::Key << "reason" << YAML::Value << YAML::DoubleQuoted << s.reason;
+    out << YAML::Key << "candidates" << YAML::Value << YAML::Block << YAML::BeginSeq;
+    for (const OrderCandidate& c : s.candidates) {
+      out << YAML::Flow << YAML::BeginMap;
+      out << YAML::Key << "order" << YAML::Value << c.order;
+      out << YAML::Key << "score" << YAML::Value
+          << common::FormatDouble(c.usable ? c.score : std::numeric_limits<double>::quiet_NaN());
+      out << YAML::Key << "observer_radius" << YAML::Value << common::FormatDouble(c.observer_radius);
+      out << YAML::Key << "holdout_vaf" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (double v : c.holdout_vaf) out << common::FormatDouble(v);
+      out << YAML::EndSeq << YAML::EndMap;
+    }
+    out << YAML::EndSeq << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+}
+
+IdentificationRecord ReadIdentification(const common::StrictYamlReader<ModelFileError>& r, const YAML::Node& n,
+                                        const std::string& path) {
+  r.CheckKeys(n, path, {"realization", "observer_gain", "decimation", "rate_reason"}, {"order_selection"});
+  auto at = [&](const char* k) { return common::StrictYamlReader<ModelFileError>::Join(path, k); };
+  IdentificationRecord rec;
+  rec.realization = r.String(n["realization"], at("realization"));
+  rec.observer_gain = r.String(n["observer_gain"], at("observer_gain"));
+  rec.decimation = r.Int(n["decimation"], at("decimation"));
+  if (rec.decimation < 1) r.Fail(n["decimation"], at("decimation"), "must be >= 1");
+  rec.rate_reason = r.String(n["rate_reason"], at("rate_reason"));
+  if (n["order_selection"]) {
+    const YAML::Node o = n["order_selection"];
+    const std::string op = at("order_selection");
+    auto oat = [&](const char* k) { return common::StrictYamlReader<ModelFileError>::Join(op, k); };
+    r.CheckKeys(o, op,
+                {"rule", "holdout_fraction", "tolerance", "holdout_samples", "scan_stopped_at", "best_order",
+                 "best_score", "chosen_order", "reason", "candidates"});
+    OrderSelection& s = rec.order_selection;
+    s.rule = r.String(o["rule"], oat("rule"));
+    s.holdout_fraction = r.Double(o["holdout_fraction"], oat("holdout_fraction"));
+    s.tolerance = r.Double(o["tolerance"], oat("tolerance"));
+    s.holdout_samples = r.Long(o["holdout_samples"], oat("holdout_samples"));
+    s.scan_stopped_at = r.Int(o["scan_stopped_at"], oat("scan_stopped_at"));
+    s.best_order = r.Int(o["best_order"], oat("best_order"));
+    s.best_score = r.Double(o["best_score"], oat("best_score"));
+    s.chosen_order = r.Int(o["chosen_order"], oat("chosen_order"));
+    s.reason = r.String(o["reason"], oat("reason"));
+    const YAML::Node cs = o["candidates"];
+    if (!cs.IsSequence()) r.Fail(cs, oat("candidates"), "expected a list");
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const std::string cp = oat("candidates") + "[" + std::to_string(i) + "]";
+      r.CheckKeys(cs[i], cp, {"order", "score", "observer_radius", "holdout_vaf"});
+      OrderCandidate c;
+      c.order = r.Int(cs[i]["order"], cp + ".order");
+      c.score = r.Double(cs[i]["score"], cp + ".score");
+      c.usable = std::isfinite(c.score);
+      c.observer_radius = r.Double(cs[i]["observer_radius"], cp + ".observer_radius");
+      const YAML::Node v = cs[i]["holdout_vaf"];
+      if (!v.IsSequence()) r.Fail(v, cp + ".holdout_vaf", "expected a list of numbers");
+      for (std::size_t k = 0; k < v.size(); ++k)
+        c.holdout_vaf.push_back(r.Double(v[k], cp + ".holdout_vaf[" + std::to_string(k) + "]"));
+      s.candidates.push_back(std::move(c));
+    }
+  }
+  return rec;
+}
+
+// ---------- files ----------
 
 void WriteText(const std::string& text, const std::string& path) { common::WriteWholeFile<ModelFileError>(text, path); }
 
@@ -156,7 +254,7 @@ class Reader : public common::StrictYamlReader<ModelFileError> {
                "hankel_singular_values",
                "fit",
                "source"},
-              {"method", "innovation_covariance"});
+              {"method", "innovation_covariance", "identification"});
     StateSpaceModel m;
     auto at = [&](const char* k) { return Join(path, k); };
     m.format_version = Int(node["format_version"], at("format_version"));
@@ -233,6 +331,8 @@ class Reader : public common::StrictYamlReader<ModelFileError> {
       m.source.push_back({String(src[i]["file"], sp + ".file"), Double(src[i]["from"], sp + ".from"),
                           Double(src[i]["to"], sp + ".to")});
     }
+    if (node["identification"])
+      m.identification = ReadIdentification(*this, node["identification"], at("identification"));
     try {
       ValidateModel(m);
     } catch (const ModelError& e) {
