@@ -6,14 +6,6 @@
 #include "sim/stages.h"
 
 namespace helisim::sim {
-namespace {
-
-double ControlValue(const dynamics::Controls& u, int i) {
-  return i == 0 ? u.col : i == 1 ? u.lat : i == 2 ? u.lon : u.ped;
-}
-
-}  // namespace
-
 FdiStage::FdiStage(const FdiSection& section, double dt, fdi::ThresholdCalibrator* calibrator)
     : monitor_(section.bank, section.monitor, dt),
       envelope_from_truth_(section.envelope_from_truth),
@@ -39,7 +31,7 @@ FdiStage::FdiStage(const FdiSection& section, double dt, fdi::ThresholdCalibrato
 
 void FdiStage::Run(TickSignals& s, RunRecorder& rec) {
   s.monitor = &monitor_;
-  for (size_t i = 0; i < in_.size(); ++i) u_[static_cast<Eigen::Index>(i)] = ControlValue(s.u_prev, in_[i]);
+  for (size_t i = 0; i < in_.size(); ++i) u_[static_cast<Eigen::Index>(i)] = dynamics::ControlAt(s.u_prev, in_[i]);
   for (size_t j = 0; j < out_.size(); ++j)
     y_[static_cast<Eigen::Index>(j)] = s.readings.value[static_cast<size_t>(out_[j])];
   const bool nav_ok = s.nav.v_W.allFinite() && s.nav.q_WB.coeffs().allFinite();
@@ -47,10 +39,9 @@ void FdiStage::Run(TickSignals& s, RunRecorder& rec) {
   const Eigen::Vector3d& v = truth ? s.v_W : s.nav.v_W;
   const Eigen::Vector3d& e = truth ? s.euler : s.nav_euler;
   const fdi::EnvelopeSample env = fdi::MakeEnvelopeSample(v.x(), v.y(), v.z(), e[1], e[0]);
-  if (!u_.allFinite() || !y_.allFinite()) return;
-  monitor_.Step(u_, y_, env);
+  if (monitor_.Step(u_, y_, env) != fdi::StepStatus::kOk) return;  // a non-finite sample is skipped
   if (calibrator_) calibrator_->Add(monitor_.persistent_statistic(), monitor_.residual());
-  for (auto& ev : monitor_.TakeEvents()) rec.Event(s.t, ev.kind, ev.channel, ev.detail);
+  TakeMonitorEvents(&monitor_, s.t, &rec.events());
   for (size_t r = 0; r < monitor_.residual_channels().size(); ++r) {
     const int o = monitor_.isolated_output()[r];
     if (monitor_.alarm()[r] == fdi::AlarmLevel::kAlarm && o >= 0)
