@@ -1,6 +1,9 @@
-// OKID identification speed: the issue's target is 60,000 samples, 4 inputs, 12 outputs, p = 20 in
-// under 1 s on one core. Also varies the record length and p, and compares the two least-squares
-// solvers. Data: a random stable 16-state system with process and measurement noise (fixed seed).
+// OKID identification speed: issue 14's target is 60,000 samples, 4 inputs, 12 outputs, p = 20 with
+// the combined realization and the automatic order (held-out prediction error) in under 0.5 s on one
+// core. BM_OkidLegacy is the chain as it was before issue 14 (separate gain fit G = pinv(O) [Yo],
+// order at the largest Hankel gap), for the side-by-side figures in docs/identification.md. Also varies the record
+// length and p, and compares the two least-squares solvers. Data: a random stable 16-state system with process and
+// measurement noise (fixed seed).
 
 #include <cmath>
 #include <map>
@@ -37,12 +40,15 @@ const Experiment& Data(Eigen::Index samples) {
   return cache.emplace(samples, std::move(e)).first->second;
 }
 
-// Whole chain: regression, recursions, ERA (automatic order), observer gain.
+// Whole chain: regression, recursions, ERA, observer gain; gain 0 = combined, 1 = separate; order 0 =
+// automatic (held-out prediction error, OrderSelectionOptions), else given.
 void BM_Okid(benchmark::State& state) {
   const Experiment& e = Data(state.range(0));
   helisim::fdi::OkidOptions o;
   o.markov_parameters = static_cast<int>(state.range(1));
   o.realization = state.range(2) ? helisim::fdi::RealizationMethod::kEraDc : helisim::fdi::RealizationMethod::kEra;
+  o.gain = state.range(3) ? helisim::fdi::GainRealization::kSeparate : helisim::fdi::GainRealization::kCombined;
+  o.order = static_cast<int>(state.range(4));
   int order = 0;
   for (auto _ : state) {
     const auto r = helisim::fdi::Okid({e}, o);
@@ -54,16 +60,39 @@ void BM_Okid(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Okid)
-    ->ArgNames({"samples", "p", "dc"})
-    ->Args({60000, 20, 0})
-    ->Args({60000, 20, 1})
-    ->Args({15000, 20, 0})
-    ->Args({30000, 20, 0})
-    ->Args({120000, 20, 0})
-    ->Args({240000, 20, 0})
-    ->Args({60000, 10, 0})
-    ->Args({60000, 40, 0})
+    ->ArgNames({"samples", "p", "dc", "separate", "order"})
+    ->Args({60000, 20, 0, 0, 0})
+    ->Args({60000, 20, 0, 1, 0})
+    ->Args({60000, 20, 0, 0, 16})
+    ->Args({60000, 20, 1, 0, 0})
+    ->Args({15000, 20, 0, 0, 0})
+    ->Args({240000, 20, 0, 0, 0})
+    ->Args({60000, 10, 0, 0, 0})
+    ->Args({60000, 40, 0, 0, 0})
     ->Unit(benchmark::kMillisecond);
+
+// The chain before issue 14: regression, system Markov parameters, ERA of Y alone at the largest gap
+// of the Hankel singular values (orders 2 and up), G = pinv(O) [Yo_1..Yo_p].
+void BM_OkidLegacy(benchmark::State& state) {
+  const Experiment& e = Data(state.range(0));
+  const int p = static_cast<int>(state.range(1));
+  helisim::fdi::EraOptions era;
+  era.rows = p;
+  era.cols = p;
+  int order = 0;
+  for (auto _ : state) {
+    const auto obs = helisim::fdi::EstimateObserverMarkov({e}, p);
+    const auto Y = helisim::fdi::SystemMarkovParameters(obs, helisim::fdi::EraMarkovCount(era));
+    const auto Yo = helisim::fdi::ObserverGainMarkovParameters(obs, p);
+    const auto real = helisim::fdi::RealizeEra(Y, 0, era);
+    const Eigen::MatrixXd G = helisim::fdi::ObserverGainFromMarkov(real.A, real.C, Yo);
+    order = real.order;
+    benchmark::DoNotOptimize(G.data());
+    benchmark::DoNotOptimize((real.A + G * real.C).eigenvalues().data());
+  }
+  state.counters["order"] = order;
+}
+BENCHMARK(BM_OkidLegacy)->ArgNames({"samples", "p"})->Args({60000, 20})->Unit(benchmark::kMillisecond);
 
 // Only the least-squares step, both solvers.
 void BM_ObserverMarkov(benchmark::State& state) {

@@ -408,7 +408,8 @@ int RunIdentify(const IdentifyArgs& a) {
                           std::to_string((one.phase[l] - rates[j].phase[l] + rates[j].n) % rates[j].n) +
                           " rows earlier)");
     }
-    if (one.n > 1 && automatic) one.reason = "one model runs at its slowest output's rate: " + one.reason;
+    if (one.n > 1 && automatic && outputs.size() > 1)
+      one.reason = "one model runs at its slowest output's rate: " + one.reason;
     rates.assign(outputs.size(), one);
   }
   auto experiments = [&](const Rate& rate, const std::vector<Eigen::Index>& rows) {
@@ -499,7 +500,9 @@ int RunIdentify(const IdentifyArgs& a) {
         "the one-step VAF is below 0 (or undefined) on the identification data itself for " + poor +
         ": the model predicts its own data worse than their mean. Try more or longer logs, a smaller --markov, the "
         "inputs that actually drive " +
-        (poor.find(',') == std::string::npos ? "this output" : "these outputs") + ", or a given --order";
+        (poor.find(',') == std::string::npos ? "this output" : "these outputs") + ", or a given --order" +
+        (a.observer_gain == "separate" ? ", or the combined observer gain (--observer-gain combined, the default)"
+                                       : "");
     if (!a.keep_poor_fit)
       throw fdi::IdentificationError(what + "; nothing was written (--keep-poor-fit writes it anyway)");
     std::cerr << "helisim identify: warning: " << what << " (written because of --keep-poor-fit).\n";
@@ -643,7 +646,9 @@ void RegisterIdentify(CLI::App& app, int& exit_code) {
   cmd->add_option("--inputs", args->inputs, "comma-separated input columns")->required();
   cmd->add_option("--outputs", args->outputs, "comma-separated output columns")->required();
   cmd->add_option("--markov", args->markov, "number of observer Markov parameters p (default 20)");
-  cmd->add_option("--order", args->order, "model order N, or 'auto' (largest gap of the Hankel singular values)");
+  cmd->add_option("--order", args->order,
+                  "model order N, or 'auto' (default: the smallest order within --order-tolerance of the best one-step "
+                  "prediction error on the held-out last --holdout of every log)");
   CLI::Option* f = cmd->add_option("--from", args->from, "first time used from each log (s)");
   CLI::Option* t = cmd->add_option("--to", args->to, "last time used from each log (s)");
   cmd->add_flag("--per-output", args->per_output, "write a bank: one model per output, driven by all inputs");

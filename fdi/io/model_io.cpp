@@ -177,8 +177,10 @@ IdentificationRecord ReadIdentification(common::YamlMap& n) {
   IdentificationRecord rec;
   rec.realization = n.RequiredString("realization");
   rec.observer_gain = n.RequiredString("observer_gain");
-  if (rec.observer_gain != "combined" && rec.observer_gain != "separate")
-    n.Fail("observer_gain", "'" + rec.observer_gain + "' is not one of combined, separate");
+  if (!rec.observer_gain.empty() && rec.observer_gain != "combined" && rec.observer_gain != "combined-unweighted" &&
+      rec.observer_gain != "separate")
+    n.Fail("observer_gain",
+           "'" + rec.observer_gain + "' is not one of combined, combined-unweighted, separate (or empty: not OKID)");
   rec.decimation = Int(n, "decimation", 1);
   rec.rate_reason = n.RequiredString("rate_reason");
   if (n.Has("order_selection")) {

@@ -2,6 +2,7 @@
 
 #include "fdi/io/model_io.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -105,6 +106,41 @@ TEST(ModelIo, StrictReadingNamesKeyAndLine) {
   ExpectError(bad, "A[0][0] = 'x");
   EXPECT_THROW(ReadModelFile("/nonexistent/model.yaml"), ModelFileError);
   EXPECT_THROW(BankFromYaml("format_version: 1\nmodels: []\n", "b.yaml"), ModelFileError);
+}
+
+// The identification record of --order auto (candidates, scores, reason) reads back bit-identical,
+// and its keys are read as strictly as the rest.
+TEST(ModelIo, IdentificationRecordRoundTripsAndIsStrict) {
+  StateSpaceModel m = SmallModel();
+  m.identification.decimation = 10;
+  m.identification.rate_reason = "gps_x holds its samples";
+  OrderSelection& s = m.identification.order_selection;
+  s.rule = "smallest order within 2% of the best";
+  s.holdout_fraction = 0.25;
+  s.tolerance = 0.02;
+  s.holdout_samples = 1234;
+  s.best_order = 6;
+  s.best_score = 0.125;
+  s.chosen_order = 6;
+  s.reason = "order 6 has the lowest score";
+  s.candidates.push_back({5, 0.5, {50.0, 51.5}, 0.7, true});
+  s.candidates.push_back({6, 0.125, {87.5, 88.0}, 0.6, true});
+  s.candidates.push_back({7, std::nan(""), {}, 1.2, false});
+  const std::string text = ModelToYaml(m);
+  EXPECT_NE(text.find("identification:"), std::string::npos);
+  EXPECT_NE(text.find("observer_gain: \"combined\""), std::string::npos);
+  const StateSpaceModel back = ModelFromYaml(text, "mem");
+  EXPECT_EQ(ModelToYaml(back), text);
+  const OrderSelection& b = back.identification.order_selection;
+  ASSERT_EQ(b.candidates.size(), 3u);
+  EXPECT_EQ(b.candidates[1].holdout_vaf[1], 88.0);
+  EXPECT_FALSE(b.candidates[2].usable);
+  EXPECT_EQ(back.identification.decimation, 10);
+  EXPECT_EQ(b.reason, s.reason);
+  ExpectError(Replace(text, "observer_gain: \"combined\"", "observer_gain: \"both\""),
+              "identification.observer_gain = 'both'");
+  ExpectError(Replace(text, "chosen_order: 6", "chosen_order: x"), "chosen_order = 'x'");
+  ExpectError(Replace(text, "rate_reason:", "rate_raison:"), "rate_raison: unknown key");
 }
 
 }  // namespace

@@ -59,7 +59,7 @@ TEST(IdentifyCli, IdentifyThenValidate) {
             0)
       << out;
   const helisim::fdi::StateSpaceModel m = helisim::fdi::ReadModelFile(dir + "/id_model.yaml");
-  EXPECT_EQ(m.order, 2);  // the true order, at the largest gap
+  EXPECT_EQ(m.order, 2);  // the true order (--order auto, held-out prediction error)
   EXPECT_EQ(m.source.size(), 2u);
   EXPECT_GT(m.fit[0].one_step_vaf, 95.0);
   ASSERT_EQ(RunHelisim("validate " + dir + "/id_model.yaml " + dir + "/id_c.csv --json " + dir + "/id_v.json", &out), 0)
