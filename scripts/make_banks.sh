@@ -6,7 +6,8 @@
 #   kalman_error20.yaml  the same with every model and noise parameter 20% off (helisim baseline --error 0.2)
 #   gyro_full.yaml       one OKID model on the three gyros: the virtual sensors of reconfiguration
 #   <bank>.thresholds.yaml  thresholds at 1 false alarm per hour (helisim calibrate, monitor.yaml)
-# Identification: the default scenario (eight 3211s in moderate turbulence), seeds 1 and 2.
+# Identification: the default scenario (eight 3211s in moderate turbulence), seeds 1 and 2, with
+# identify's defaults (combined realization, --order auto by held-out prediction error).
 # Calibration: the default scenario, seeds 11-30 (1.1 h; never the identification seeds).
 # Usage, from the top of the repository after a build:  bash scripts/make_banks.sh [path/to/helisim]
 # It needs about 1 GB in the temporary directory for the calibration logs and a few minutes.
@@ -16,8 +17,8 @@ D=scenarios/banks
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
 OUTS=gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,mag_x,mag_y,mag_z,gps_x,gps_y,gps_z
-# the magnetometer samples at 50 Hz and the GPS at 10 Hz: their models run at their own rates
-DEC=mag_x:2,mag_y:2,mag_z:2,gps_x:10,gps_y:10,gps_z:10
+# the magnetometer samples at 50 Hz and the GPS at 10 Hz: identify finds that from the logs' mag_new
+# and gps_new flags (--decimate auto, the default) and runs their models at their own rates
 IN=u_col,u_lat,u_lon,u_ped
 CAL=""
 for s in 1 2 $(seq 11 30); do
@@ -25,8 +26,8 @@ for s in 1 2 $(seq 11 30); do
   [ "$s" -ge 11 ] && CAL="$CAL $W/s$s/log.csv"
 done
 ID="$W/s1/log.csv $W/s2/log.csv"
-"$H" identify $ID --inputs $IN --outputs $OUTS --per-output --decimate $DEC --out $D/okid.yaml
-"$H" identify $ID --inputs $IN --outputs $OUTS --per-output --decimate $DEC --method arx --out $D/arx.yaml
+"$H" identify $ID --inputs $IN --outputs $OUTS --per-output --out $D/okid.yaml
+"$H" identify $ID --inputs $IN --outputs $OUTS --per-output --method arx --out $D/arx.yaml
 "$H" identify $ID --inputs $IN --outputs gyro_x,gyro_y,gyro_z --out $D/gyro_full.yaml
 banks="okid arx"
 if "$H" baseline --help >/dev/null 2>&1; then

@@ -86,8 +86,8 @@ models:
     fit:
       - {output: "gyro_x", one_step_vaf: 98.4087267620562, k10_vaf: 97.60061479599439, k50_vaf: 96.75377569584957}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
   - format_version: 1
     dt: 0.01
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -174,8 +174,8 @@ models:
     fit:
       - {output: "gyro_y", one_step_vaf: 96.5635322939165, k10_vaf: 92.17122839669824, k50_vaf: 85.37905721991055}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
   - format_version: 1
     dt: 0.01
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -262,8 +262,8 @@ models:
     fit:
       - {output: "gyro_z", one_step_vaf: 95.73561218466546, k10_vaf: 18.315717081673654, k50_vaf: -6096.707956743857}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
   - format_version: 1
     dt: 0.01
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -350,8 +350,8 @@ models:
     fit:
       - {output: "acc_x", one_step_vaf: 91.78215422025772, k10_vaf: 90.77128537225268, k50_vaf: 87.45953927038457}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
   - format_version: 1
     dt: 0.01
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -438,8 +438,8 @@ models:
     fit:
       - {output: "acc_y", one_step_vaf: 98.71289751236819, k10_vaf: 97.60262946931876, k50_vaf: 94.01703692024543}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
   - format_version: 1
     dt: 0.01
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -526,8 +526,8 @@ models:
     fit:
       - {output: "acc_z", one_step_vaf: 86.5279726772624, k10_vaf: -6.094649206963565, k50_vaf: -195.23715281173529}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
   - format_version: 1
     dt: 0.02
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -614,8 +614,13 @@ models:
     fit:
       - {output: "mag_x", one_step_vaf: 85.27956459750892, k10_vaf: 83.99273517407744, k50_vaf: 74.93508997747622}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
+    identification:
+      realization: ""
+      observer_gain: ""
+      decimation: 2
+      rate_reason: "mag_x holds its samples: a fresh sample every 2 rows from row 0 (mag_new)"
   - format_version: 1
     dt: 0.02
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -702,8 +707,13 @@ models:
     fit:
       - {output: "mag_y", one_step_vaf: 97.84681069716804, k10_vaf: 97.43783735485884, k50_vaf: 96.26613558880757}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
+    identification:
+      realization: ""
+      observer_gain: ""
+      decimation: 2
+      rate_reason: "mag_y holds its samples: a fresh sample every 2 rows from row 0 (mag_new)"
   - format_version: 1
     dt: 0.02
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -790,8 +800,13 @@ models:
     fit:
       - {output: "mag_z", one_step_vaf: 78.37075211543714, k10_vaf: 76.92775519087014, k50_vaf: 68.37174293999537}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
+    identification:
+      realization: ""
+      observer_gain: ""
+      decimation: 2
+      rate_reason: "mag_z holds its samples: a fresh sample every 2 rows from row 0 (mag_new)"
   - format_version: 1
     dt: 0.1
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -878,8 +893,13 @@ models:
     fit:
       - {output: "gps_x", one_step_vaf: 99.81355244733133, k10_vaf: 94.9687009005349, k50_vaf: 34.19233699932474}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
+    identification:
+      realization: ""
+      observer_gain: ""
+      decimation: 10
+      rate_reason: "gps_x holds its samples: a fresh sample every 10 rows from row 0 (gps_new)"
   - format_version: 1
     dt: 0.1
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -966,8 +986,13 @@ models:
     fit:
       - {output: "gps_y", one_step_vaf: 99.96807754334135, k10_vaf: 98.93124996734723, k50_vaf: 91.22417447766891}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
+    identification:
+      realization: ""
+      observer_gain: ""
+      decimation: 10
+      rate_reason: "gps_y holds its samples: a fresh sample every 10 rows from row 0 (gps_new)"
   - format_version: 1
     dt: 0.1
     inputs: ["u_col", "u_lat", "u_lon", "u_ped"]
@@ -1054,5 +1079,10 @@ models:
     fit:
       - {output: "gps_z", one_step_vaf: 99.8074028414056, k10_vaf: 97.95817820311065, k50_vaf: 94.86879044149511}
     source:
-      - {file: "/tmp/banks/s1/log.csv", from: 0, to: 200}
-      - {file: "/tmp/banks/s2/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s1/log.csv", from: 0, to: 200}
+      - {file: "/tmp/tmp.mPyHqez7bg/s2/log.csv", from: 0, to: 200}
+    identification:
+      realization: ""
+      observer_gain: ""
+      decimation: 10
+      rate_reason: "gps_z holds its samples: a fresh sample every 10 rows from row 0 (gps_new)"
