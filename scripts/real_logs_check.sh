@@ -12,6 +12,9 @@
 # If the data is absent, it says so and exits 0 ("skipped"). Needs python3 for the few numbers that
 # helisim does not print (persistence baseline, raw-data checks); without it those are skipped.
 # About 20 s on 2 cores.
+# Since issue 14 identify refuses a model worse than its data's mean and runs a held channel at its own
+# rate: the studies below pass --keep-poor-fit (they report such models), and the SITL quadrotor's
+# --decimate 1 keeps its 4 s windows long enough for the slow channels, as the study was made.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 OUT=${2:-/tmp/real_logs_check}
@@ -110,22 +113,22 @@ AIN=u_aileron,u_elevator,u_throttle,u_rudder
 AOUT=gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,mag_x,mag_y,mag_z
 
 say "ALFA: bank (one model per output), identify t 5-65 s, validate 65-100 s, 10 Hz, p = 20, order auto"
-run "$H" identify alfa.csv --inputs $AIN --outputs $AOUT --per-output --order auto --from 5 --to 65 --out alfa_bank.yaml > alfa_identify.txt
+run "$H" identify alfa.csv --inputs $AIN --outputs $AOUT --per-output --keep-poor-fit --order auto --from 5 --to 65 --out alfa_bank.yaml > alfa_identify.txt
 grep -E '^model|Hankel' alfa_identify.txt | sed -n '1,4p'; echo "  ..."; grep '^model' alfa_identify.txt | awk '{printf "  %s order %s\n", $4, $6}'
 run "$H" validate alfa_bank.yaml alfa.csv --from 65 --to 100 --json alfa_validate.json | vtable
 persist alfa.csv 65 100 $AOUT
 say "ALFA alternatives (validation 65-100 s unless said)"
 echo "-- fixed order 8:"
-"$H" identify alfa.csv --inputs $AIN --outputs $AOUT --per-output --order 8 --from 5 --to 65 --out alfa_bank_o8.yaml > /dev/null
+"$H" identify alfa.csv --inputs $AIN --outputs $AOUT --per-output --keep-poor-fit --order 8 --from 5 --to 65 --out alfa_bank_o8.yaml > /dev/null
 run "$H" validate alfa_bank_o8.yaml alfa.csv --from 65 --to 100 | vtable
 echo "-- segments swapped: identify 45-105 s, validate 5-45 s:"
-"$H" identify alfa.csv --inputs $AIN --outputs $AOUT --per-output --order auto --from 45 --to 105 --out alfa_bank_sw.yaml > /dev/null
+"$H" identify alfa.csv --inputs $AIN --outputs $AOUT --per-output --keep-poor-fit --order auto --from 45 --to 105 --out alfa_bank_sw.yaml > /dev/null
 run "$H" validate alfa_bank_sw.yaml alfa.csv --from 5 --to 45 | vtable
 echo "-- 5 Hz grid, p = 10 (10 steps = 2 s, 50 steps = 10 s):"
-"$H" identify alfa_5hz.csv --inputs $AIN --outputs $AOUT --per-output --order auto --markov 10 --from 5 --to 65 --out alfa_bank_5hz.yaml > /dev/null
+"$H" identify alfa_5hz.csv --inputs $AIN --outputs $AOUT --per-output --keep-poor-fit --order auto --markov 10 --from 5 --to 65 --out alfa_bank_5hz.yaml > /dev/null
 run "$H" validate alfa_bank_5hz.yaml alfa_5hz.csv --from 65 --to 100 | vtable
 echo "-- without the throttle input:"
-"$H" identify alfa.csv --inputs u_aileron,u_elevator,u_rudder --outputs $AOUT --per-output --order auto --from 5 --to 65 --out alfa_bank_nothr.yaml > /dev/null
+"$H" identify alfa.csv --inputs u_aileron,u_elevator,u_rudder --outputs $AOUT --per-output --keep-poor-fit --order auto --from 5 --to 65 --out alfa_bank_nothr.yaml > /dev/null
 run "$H" validate alfa_bank_nothr.yaml alfa.csv --from 65 --to 100 | vtable
 
 say "ALFA FDI over the engine failure (onset t = $ONSET_T s): calibrate 65-105 s, run 65-132 s"
@@ -184,11 +187,11 @@ ranges small_inspect.csv "$SAIR0" "$SAIR1" pwm1,pwm2,pwm3,pwm4,pwm5,pwm6,pwm7,pw
 say "PX4 small: identification on the 'airborne' 1.15 s (200 Hz; inputs actuator_controls_0)"
 SIN=u_roll,u_pitch,u_yaw,u_thrust; SOUT=gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z
 echo "-- p = 20, identify 2.2-3.0 s, validate 3.0-3.35 s:"
-run "$H" identify small.csv --inputs $SIN --outputs $SOUT --per-output --order auto --from 2.2 --to 3.0 --out small_bank.yaml | sed -n '1p;/fit on/,/wrote/p'
+run "$H" identify small.csv --inputs $SIN --outputs $SOUT --per-output --order 2 --keep-poor-fit --from 2.2 --to 3.0 --out small_bank.yaml | sed -n '1p;/fit on/,/wrote/p'
 printf '$ %s\n' "$H validate small_bank.yaml small.csv --from 3.0 --to 3.35"
 "$H" validate small_bank.yaml small.csv --from 3.0 --to 3.35 2>&1 || echo "  (exit $?)"
 echo "-- p = 5, identify 2.2-2.84 s, validate 2.85-3.35 s:"
-run "$H" identify small.csv --inputs $SIN --outputs $SOUT --per-output --order auto --markov 5 --from 2.2 --to 2.84 --out small_bank_p5.yaml | sed -n '/fit on/,/wrote/p'
+run "$H" identify small.csv --inputs $SIN --outputs $SOUT --per-output --order auto --keep-poor-fit --markov 5 --from 2.2 --to 2.84 --out small_bank_p5.yaml | sed -n '/fit on/,/wrote/p'
 run "$H" validate small_bank_p5.yaml small.csv --from 2.85 --to 3.35 | vtable
 persist small.csv 2.85 3.35 $SOUT
 
@@ -205,19 +208,19 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 EIN=u_roll,u_pitch,u_yaw,u_thrust; EOUT=gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,mag_x,mag_y,mag_z
 say "PX4 SITL: identify in flight 10.3-14.5 s, validate 14.5-16.6 s (inputs torque and thrust setpoints, 50 Hz)"
 echo "-- 250 Hz grid (the IMU's rate):"
-run "$H" identify events.csv --inputs $EIN --outputs $EOUT --per-output --order auto --from 10.3 --to 14.5 --out events_bank.yaml | grep '^model' | awk '{printf "  %s order %s\n", $4, $6}'
+run "$H" identify events.csv --inputs $EIN --outputs $EOUT --per-output --keep-poor-fit --order auto --decimate 1 --from 10.3 --to 14.5 --out events_bank.yaml | grep '^model' | awk '{printf "  %s order %s\n", $4, $6}'
 run "$H" validate events_bank.yaml events.csv --from 14.5 --to 16.6 | vtable
 persist events.csv 14.5 16.6 $EOUT
 echo "-- 50 Hz grid (the setpoints' rate):"
-run "$H" identify events_50hz.csv --inputs $EIN --outputs $EOUT --per-output --order auto --from 10.3 --to 14.5 --out events_bank_50hz.yaml | sed -n '/fit on/,/wrote/p'
+run "$H" identify events_50hz.csv --inputs $EIN --outputs $EOUT --per-output --keep-poor-fit --order auto --decimate 1 --from 10.3 --to 14.5 --out events_bank_50hz.yaml | sed -n '/fit on/,/wrote/p'
 run "$H" validate events_bank_50hz.yaml events_50hz.csv --from 14.5 --to 16.6 | vtable
 persist events_50hz.csv 14.5 16.6 $EOUT
 echo "-- the first attempt, on the land detector's segment (identify 8-14 s, validate 14-18.9 s, ground phases included), 250 Hz:"
-"$H" identify events.csv --inputs $EIN --outputs $EOUT --per-output --order auto --from 8 --to 14 --out events_bank_ld.yaml > /dev/null
+"$H" identify events.csv --inputs $EIN --outputs $EOUT --per-output --keep-poor-fit --order auto --decimate 1 --from 8 --to 14 --out events_bank_ld.yaml > /dev/null
 run "$H" validate events_bank_ld.yaml events.csv --from 14 --to 18.9 | vtable
 
 say "PX4 SITL FDI: bank 10.3-13.5 s (250 Hz), calibrate 13.5-15.3 s, run 13.5-16.6 s, faults from 15.6 s"
-run "$H" identify events.csv --inputs $EIN --outputs $EOUT --per-output --order auto --from 10.3 --to 13.5 --out events_fdi_bank.yaml > /dev/null
+run "$H" identify events.csv --inputs $EIN --outputs $EOUT --per-output --keep-poor-fit --order auto --decimate 1 --from 10.3 --to 13.5 --out events_fdi_bank.yaml > /dev/null
 run "$H" validate events_fdi_bank.yaml events.csv --from 13.5 --to 16.6 | vtable
 run "$H" calibrate events_fdi_bank.yaml events.csv --config "$MON" --from 13.5 --to 15.3 --false-alarm-rate 1 --out events_thr.yaml | sed -n 1p
 rm -rf events_fdi_none; run "$H" fdi events_fdi_bank.yaml events.csv --thresholds events_thr.yaml --config "$MON" --from 13.5 --to 16.6 --out events_fdi_none --no-plots | fdisum

@@ -59,20 +59,31 @@ TEST(ImportCli, AlfaFolder) {
   EXPECT_NE(l.out.find("clock: %time"), std::string::npos) << l.out;
 }
 
-// The real VTOL log's 1 s "airborne" segment is far too short for a p = 20 model: identify says so
-// (the model predicts its own data worse than their mean) and still writes the file.
-TEST(ImportCli, IdentifyWarnsOnAModelWorseThanTheMeanOnItsOwnData) {
+// The real VTOL log's 1 s "airborne" segment is far too short for a p = 20 model: with --order auto
+// too short to hold any data out (an error saying so), and at a given order a model that predicts its
+// own data worse than their mean, which is an error (exit 2, nothing written) unless --keep-poor-fit.
+TEST(ImportCli, IdentifyRefusesAModelWorseThanTheMeanOnItsOwnData) {
   const std::string log = DataDir() + "/px4/sample_log_small.ulg";
   if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
   const std::string csv = Tmp("small.csv"), bank = Tmp("small_bank.yaml");
   ASSERT_EQ(Sh("import " + log + " --out " + csv).code, 0);
-  const auto r =
-      Sh("identify " + csv + " --inputs u_roll,u_pitch,u_yaw,u_thrust --outputs gyro_x,gyro_y --per-output " +
-         "--from 2.2 --to 3.0 --out " + bank);
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("warning: one-step VAF below 0 (or undefined) on the identification data itself for gyro_x"),
+  fs::remove(bank);
+  const std::string id = "identify " + csv +
+                         " --inputs u_roll,u_pitch,u_yaw,u_thrust --outputs gyro_x,gyro_y --per-output --from 2.2 " +
+                         "--to 3.0 --out " + bank;
+  const auto a = Sh(id);
+  EXPECT_EQ(a.code, 2) << a.out;
+  EXPECT_NE(a.out.find("give --order N to use all of it"), std::string::npos) << a.out;
+  const auto r = Sh(id + " --order 2");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("the one-step VAF is below 0 (or undefined) on the identification data itself for gyro_x"),
             std::string::npos)
       << r.out;
+  EXPECT_NE(r.out.find("nothing was written"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(bank));
+  const auto k = Sh(id + " --order 2 --keep-poor-fit");
+  ASSERT_EQ(k.code, 0) << k.out;
+  EXPECT_NE(k.out.find("warning: the one-step VAF is below 0"), std::string::npos) << k.out;
   EXPECT_TRUE(fs::exists(bank));
 }
 
