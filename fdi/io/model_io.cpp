@@ -14,6 +14,9 @@ namespace {
 
 // ---------- writing ----------
 
+bool IsEmpty(const IdentificationRecord& r);
+void EmitIdentification(YAML::Emitter& out, const IdentificationRecord& r);
+
 void EmitVector(YAML::Emitter& out, const Eigen::VectorXd& v) {
   out << YAML::Flow << YAML::BeginSeq;
   for (Eigen::Index i = 0; i < v.size(); ++i) out << common::FormatDouble(v(i));
@@ -89,6 +92,51 @@ void EmitModel(YAML::Emitter& out, const StateSpaceModel& m) {
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
+  if (!IsEmpty(m.identification)) {
+    out << YAML::Key << "identification" << YAML::Value;
+    EmitIdentification(out, m.identification);
+  }
+  out << YAML::EndMap;
+}
+
+// ---------- the identification record: key `identification` (optional) ----------
+
+bool IsEmpty(const IdentificationRecord& r) {
+  return r.realization.empty() && r.observer_gain.empty() && r.decimation == 1 && r.rate_reason.empty() &&
+         r.order_selection.candidates.empty();
+}
+
+void EmitIdentification(YAML::Emitter& out, const IdentificationRecord& r) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "realization" << YAML::Value << YAML::DoubleQuoted << r.realization;
+  out << YAML::Key << "observer_gain" << YAML::Value << YAML::DoubleQuoted << r.observer_gain;
+  out << YAML::Key << "decimation" << YAML::Value << r.decimation;
+  out << YAML::Key << "rate_reason" << YAML::Value << YAML::DoubleQuoted << r.rate_reason;
+  const OrderSelection& s = r.order_selection;
+  if (!s.candidates.empty()) {
+    out << YAML::Key << "order_selection" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "rule" << YAML::Value << YAML::DoubleQuoted << s.rule;
+    out << YAML::Key << "holdout_fraction" << YAML::Value << common::FormatDouble(s.holdout_fraction);
+    out << YAML::Key << "tolerance" << YAML::Value << common::FormatDouble(s.tolerance);
+    out << YAML::Key << "holdout_samples" << YAML::Value << s.holdout_samples;
+    out << YAML::Key << "scan_stopped_at" << YAML::Value << s.scan_stopped_at;
+    out << YAML::Key << "best_order" << YAML::Value << s.best_order;
+    out << YAML::Key << "best_score" << YAML::Value << common::FormatDouble(s.best_score);
+    out << YAML::Key << "chosen_order" << YAML::Value << s.chosen_order;
+    out << YAML::Key << "reason" << YAML::Value << YAML::DoubleQuoted << s.reason;
+    out << YAML::Key << "candidates" << YAML::Value << YAML::Block << YAML::BeginSeq;
+    for (const OrderCandidate& c : s.candidates) {
+      out << YAML::Flow << YAML::BeginMap;
+      out << YAML::Key << "order" << YAML::Value << c.order;
+      out << YAML::Key << "score" << YAML::Value
+          << common::FormatDouble(c.usable ? c.score : std::numeric_limits<double>::quiet_NaN());
+      out << YAML::Key << "observer_radius" << YAML::Value << common::FormatDouble(c.observer_radius);
+      out << YAML::Key << "holdout_vaf" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (double v : c.holdout_vaf) out << common::FormatDouble(v);
+      out << YAML::EndSeq << YAML::EndMap;
+    }
+    out << YAML::EndSeq << YAML::EndMap;
+  }
   out << YAML::EndMap;
 }
 
@@ -124,6 +172,46 @@ int Int(common::YamlMap& m, const char* key, long min) {
   return static_cast<int>(m.RequiredInteger(key, min, std::numeric_limits<int>::max()));
 }
 
+IdentificationRecord ReadIdentification(common::YamlMap& n) {
+  n.CheckKeys({"realization", "observer_gain", "decimation", "rate_reason"}, {"order_selection"});
+  IdentificationRecord rec;
+  rec.realization = n.RequiredString("realization");
+  rec.observer_gain = n.RequiredString("observer_gain");
+  if (!rec.observer_gain.empty() && rec.observer_gain != "combined" && rec.observer_gain != "combined-unweighted" &&
+      rec.observer_gain != "separate")
+    n.Fail("observer_gain",
+           "'" + rec.observer_gain + "' is not one of combined, combined-unweighted, separate (or empty: not OKID)");
+  rec.decimation = Int(n, "decimation", 1);
+  rec.rate_reason = n.RequiredString("rate_reason");
+  if (n.Has("order_selection")) {
+    common::YamlMap o = n.Map("order_selection");
+    o.CheckKeys({"rule", "holdout_fraction", "tolerance", "holdout_samples", "scan_stopped_at", "best_order",
+                 "best_score", "chosen_order", "reason", "candidates"});
+    OrderSelection& s = rec.order_selection;
+    s.rule = o.RequiredString("rule");
+    s.holdout_fraction = o.RequiredNumber("holdout_fraction", 0.0, 1.0);
+    s.tolerance = o.RequiredNumber("tolerance", 0.0, std::numeric_limits<double>::max());
+    s.holdout_samples = o.RequiredInteger("holdout_samples", 0, std::numeric_limits<long>::max());
+    s.scan_stopped_at = Int(o, "scan_stopped_at", 0);
+    s.best_order = Int(o, "best_order", 0);
+    s.best_score = o.AnyNumber("best_score");
+    s.chosen_order = Int(o, "chosen_order", 0);
+    s.reason = o.RequiredString("reason");
+    if (!o.IsList("candidates")) o.Fail("candidates", "expected a list");
+    for (common::YamlMap& cm : o.MapList("candidates")) {
+      cm.CheckKeys({"order", "score", "observer_radius", "holdout_vaf"});
+      OrderCandidate c;
+      c.order = Int(cm, "order", 1);
+      c.score = cm.AnyNumber("score");  // .nan: an unusable candidate
+      c.usable = std::isfinite(c.score);
+      c.observer_radius = cm.AnyNumber("observer_radius");
+      c.holdout_vaf = cm.AnyNumbers("holdout_vaf", -1);
+      s.candidates.push_back(std::move(c));
+    }
+  }
+  return rec;
+}
+
 StateSpaceModel Model(common::YamlMap& node) {
   node.CheckKeys({"format_version",
                   "dt",
@@ -145,7 +233,7 @@ StateSpaceModel Model(common::YamlMap& node) {
                   "hankel_singular_values",
                   "fit",
                   "source"},
-                 {"method", "innovation_covariance"});
+                 {"method", "innovation_covariance", "identification"});
   StateSpaceModel m;
   m.format_version = Int(node, "format_version", std::numeric_limits<int>::min());
   if (m.format_version != kModelFormatVersion)
@@ -212,6 +300,10 @@ StateSpaceModel Model(common::YamlMap& node) {
     d.from_s = src.AnyNumber("from");
     d.to_s = src.AnyNumber("to");
     m.source.push_back(d);
+  }
+  if (node.Has("identification")) {
+    common::YamlMap id = node.Map("identification");
+    m.identification = ReadIdentification(id);
   }
   try {
     ValidateModel(m);
