@@ -14,7 +14,9 @@ endforeach()
 
 set(HELISIM_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/helisim)
 file(GLOB HELISIM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-pybind11_add_module(helisim_python MODULE ${HELISIM_PYTHON_SOURCES})
+# NO_EXTRAS: no link-time optimization of the bindings (the simulator's code is in the static
+# libraries, compiled as for the executables; LTO would only lengthen the link)
+pybind11_add_module(helisim_python MODULE NO_EXTRAS ${HELISIM_PYTHON_SOURCES})
 target_link_libraries(helisim_python PRIVATE helisim_cli helisim_campaign helisim_sim helisim_fdi_io)
 target_include_directories(helisim_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(helisim_python SYSTEM PRIVATE ${HELISIM_HDF5_INCLUDE_DIR})

@@ -1,6 +1,7 @@
 // helisim.identify, the Model and Bank objects, helisim.load_model and helisim.FdiMonitor.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <optional>
@@ -374,7 +375,8 @@ void BindFdi(py::module_& m) {
                              "per output: one_step_vaf, k10_vaf, k50_vaf (%) on the identification data")
       .def_property_readonly("source", &SourceList, "the logs used: file, from and to (s)")
       .def(
-          "save", [](const StateSpaceModel& s, const std::string& path) { fdi::WriteModelFile(s, path); },
+          "save",
+          [](const StateSpaceModel& s, const std::filesystem::path& path) { fdi::WriteModelFile(s, path.string()); },
           py::arg("path"), "Writes the model file (the format helisim identify writes).")
       .def("to_yaml", &fdi::ModelToYaml, "The model file's text.")
       .def(
@@ -422,8 +424,8 @@ void BindFdi(py::module_& m) {
           },
           "every model's outputs, in bank order")
       .def(
-          "save", [](const fdi::Bank& b, const std::string& path) { fdi::WriteBankFile(b, path); }, py::arg("path"),
-          "Writes the bank file (the format helisim identify --per-output writes).")
+          "save", [](const fdi::Bank& b, const std::filesystem::path& path) { fdi::WriteBankFile(b, path.string()); },
+          py::arg("path"), "Writes the bank file (the format helisim identify --per-output writes).")
       .def("to_yaml", &fdi::BankToYaml, "The bank file's text.")
       .def("__repr__",
            [](const fdi::Bank& b) { return "<helisim.Bank of " + std::to_string(b.models.size()) + " models>"; });
