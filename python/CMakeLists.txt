@@ -5,7 +5,7 @@
 # A Python extension is a shared object: the static libraries it links are compiled
 # position-independent, without semantic interposition (so that -fPIC inlines and runs like the
 # executables' default -fPIE). The executables and tests link the same libraries.
-set(HELISIM_PYTHON_LINKED_LIBRARIES helisim_common helisim_common_yaml helisim_dynamics helisim_sensors helisim_fdi
+set(HELISIM_PYTHON_LINKED_LIBRARIES helisim_common helisim_common_yaml helisim_module helisim_dynamics helisim_sensors helisim_fdi
     helisim_fdi_io helisim_logs helisim_sim helisim_campaign helisim_plot helisim_cli)
 set_target_properties(${HELISIM_PYTHON_LINKED_LIBRARIES} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 foreach(lib ${HELISIM_PYTHON_LINKED_LIBRARIES})
@@ -19,7 +19,10 @@ file(GLOB HELISIM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/s
 pybind11_add_module(helisim_python MODULE NO_EXTRAS ${HELISIM_PYTHON_SOURCES})
 target_link_libraries(helisim_python PRIVATE helisim_cli helisim_campaign helisim_sim helisim_fdi_io)
 target_include_directories(helisim_python PRIVATE ${PROJECT_SOURCE_DIR})
+# the reader of training.h5 (src/training_data.cpp) calls HDF5 itself: the command line loads HDF5
+# only as a module, on the first export (campaign/hdf5_module.cpp)
 target_include_directories(helisim_python SYSTEM PRIVATE ${HELISIM_HDF5_INCLUDE_DIR})
+target_link_libraries(helisim_python PRIVATE ${HELISIM_HDF5_LIBRARY})
 target_compile_options(helisim_python PRIVATE ${HELISIM_WARNINGS})
 set_target_properties(helisim_python PROPERTIES OUTPUT_NAME _helisim LIBRARY_OUTPUT_DIRECTORY ${HELISIM_PYTHON_PACKAGE_DIR})
 

@@ -7,7 +7,7 @@
 #include "campaign/export.h"
 #include "campaign/report.h"
 #include "campaign/runner.h"
-#include "campaign/training_data.h"
+#include "python/src/training_data.h"
 #include "common/file.h"
 #include "common/format.h"
 #include "python/src/bindings.h"

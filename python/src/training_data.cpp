@@ -1,4 +1,4 @@
-#include "campaign/training_data.h"
+#include "python/src/training_data.h"
 
 #include <hdf5.h>
 
