@@ -21,6 +21,7 @@ using test_util::ULogWriter;
 namespace fs = std::filesystem;
 
 using test_data::DataDir;
+using test_data::FixtureDir;
 using test_data::MapsDir;
 
 ulog::ULogContents Read(const std::vector<std::uint8_t>& b) {
@@ -305,19 +306,23 @@ TEST(LogMaps, SensorCombinedWithMagnetometerSelectsTheOldLayout) {
 }
 
 TEST(LogImportShipped, MapSelectionLabelsAndAirborneSegments) {
-  if (!fs::exists(DataDir())) GTEST_SKIP() << "no shipped logs: " << DataDir() << " is absent";
   const auto maps = ReadLogMapDir(MapsDir());
   struct Case {
     const char* file;
     const char* map;
-    double air_from, air_to;  // from ../shared/data/README.md
+    double air_from, air_to;  // from ../shared/data/README.md; the cut fixtures start airborne
   };
-  const Case cases[] = {{"px4/sample_log_small.ulg", "px4_v1_11_controls", 2.4, 3.5},
-                        {"px4/sample_px4_events.ulg", "px4_v1_14_setpoints", 16.7, 28.1},
-                        {"rflymad-hil/TestCase_1_2000000000.ulg", "rflymad_hil", 2.03, 21.42}};
-  for (const auto& c : cases) {
+  std::vector<std::pair<std::string, Case>> cases = {
+      {FixtureDir(), {"px4/sample_log_small.ulg", "px4_v1_11_controls", 2.4, 3.5}},
+      {FixtureDir(), {"px4/sample_px4_events_cut.ulg", "px4_v1_14_setpoints", 16.7, 17.5}},
+      {FixtureDir(), {"rflymad-hil/TestCase_1_cut.ulg", "rflymad_hil", 9.0, 21.42}}};
+  if (fs::exists(DataDir())) {
+    cases.push_back({DataDir(), {"px4/sample_px4_events.ulg", "px4_v1_14_setpoints", 16.7, 28.1}});
+    cases.push_back({DataDir(), {"rflymad-hil/TestCase_1_2000000000.ulg", "rflymad_hil", 2.03, 21.42}});
+  }
+  for (const auto& [dir, c] : cases) {
     SCOPED_TRACE(c.file);
-    const auto log = ReadLog(DataDir() + "/" + c.file, maps);
+    const auto log = ReadLog(dir + "/" + c.file, maps);
     const LogMap& m = SelectMap(maps, log, false);
     EXPECT_EQ(m.name, c.map);
     const auto seg = DetectAirborne(log, m.airborne);
@@ -338,15 +343,17 @@ TEST(LogImportShipped, MapSelectionLabelsAndAirborneSegments) {
 }
 
 TEST(LogImportShipped, RflyMadFaultLabelOnsets) {
-  if (!fs::exists(DataDir())) GTEST_SKIP() << "no shipped logs: " << DataDir() << " is absent";
   const auto maps = ReadLogMapDir(MapsDir());
   // onsets: first rfly_ctrl_lxl sample with id == 123450, t_log s (independent struct-only Python
   // script; they agree with ../shared/data/README.md to 1 ms)
-  const std::pair<const char*, double> onsets[] = {{"TestCase_1_2000000000.ulg", 19.143935},
-                                                   {"TestCase_4_2000000003.ulg", 19.14636}};
+  std::vector<std::pair<std::string, double>> onsets = {{FixtureDir() + "/rflymad-hil/TestCase_1_cut.ulg", 19.143935}};
+  if (fs::exists(DataDir())) {
+    onsets.push_back({DataDir() + "/rflymad-hil/TestCase_1_2000000000.ulg", 19.143935});
+    onsets.push_back({DataDir() + "/rflymad-hil/TestCase_4_2000000003.ulg", 19.14636});
+  }
   for (const auto& [f, onset] : onsets) {
     SCOPED_TRACE(f);
-    const auto log = ReadLog(DataDir() + "/rflymad-hil/" + f, maps);
+    const auto log = ReadLog(f, maps);
     const ImportedLog r = Resample(log, SelectMap(maps, log, false), {});
     EXPECT_EQ(r.rate_hz, 200.0);
     const auto& lab = r.Column("fault_motor1");
@@ -361,8 +368,7 @@ TEST(LogImportShipped, RflyMadFaultLabelOnsets) {
 }
 
 TEST(LogImportShipped, AlfaFolderUnitsFramesAndClock) {
-  const std::string dir = DataDir() + "/alfa";
-  if (!fs::exists(dir)) GTEST_SKIP() << "no shipped logs: " << dir << " is absent";
+  const std::string dir = FixtureDir() + "/alfa";  // the map's files and columns, every row
   const auto maps = ReadLogMapDir(MapsDir());
   const auto log = ReadLog(dir, maps);
   EXPECT_TRUE(log.summary.skipped.empty());

@@ -19,6 +19,7 @@ using test_util::ULogWriter;
 namespace fs = std::filesystem;
 
 using test_data::DataDir;
+using test_data::FixtureDir;
 
 std::vector<std::uint8_t> Slurp(const std::string& p) {
   std::ifstream f(p, std::ios::binary);
@@ -142,11 +143,63 @@ const std::vector<LogRef>& Refs() {
   return r;
 }
 
+// The fixtures in tests/data (cut by scripts/cut_ulog.py, whose --count output these are: the same
+// struct-only walk as above, written apart from this reader).
+const std::vector<LogRef>& FixtureRefs() {
+  static const std::vector<LogRef> r = {
+      {"px4/sample_log_small.ulg",
+       20309082,
+       72u,
+       14604u,
+       3u,
+       {{"sensor_combined", 1298u, 20326716uLL, 26822868uLL},
+        {"vehicle_magnetometer", 319u, 20310847uLL, 26810846uLL},
+        {"vehicle_gps_position", 32u, 20471648uLL, 26658637uLL},
+        {"actuator_outputs", 65u, 20305329uLL, 26727997uLL}}},
+      {"px4/sample_px4_events_cut.ulg",
+       1710773350346000,
+       13u,
+       3661u,
+       18u,
+       {{"sensor_combined", 2126u, 1710773359346000uLL, 1710773367846000uLL},
+        {"vehicle_magnetometer", 124u, 1710773359426000uLL, 1710773367726000uLL},
+        {"vehicle_gps_position", 164u, 1710773359370000uLL, 1710773367846000uLL},
+        {"actuator_motors", 85u, 1710773359354000uLL, 1710773367754000uLL}}},
+      {"rflymad-hil/TestCase_1_cut.ulg",
+       38915000,
+       11u,
+       9504u,
+       8u,
+       {{"sensor_combined", 2768u, 47915960uLL, 60412288uLL},
+        {"vehicle_magnetometer", 548u, 47925611uLL, 60408800uLL},
+        {"vehicle_gps_position", 124u, 47940421uLL, 60377359uLL},
+        {"rfly_ctrl_lxl", 124u, 47979975uLL, 60379060uLL},
+        {"actuator_outputs", 2767u, 47916057uLL, 60412388uLL}}},
+      {"rflymad-hil/TestCase_2_cut.ulg",
+       35146538,
+       11u,
+       7623u,
+       7u,
+       {{"sensor_combined", 2225u, 44648126uLL, 54444524uLL},
+        {"vehicle_magnetometer", 432u, 44656755uLL, 54433270uLL},
+        {"vehicle_gps_position", 97u, 44735921uLL, 54376237uLL},
+        {"rfly_ctrl_lxl", 97u, 44725571uLL, 54406843uLL},
+        {"actuator_outputs", 2228u, 44648224uLL, 54444624uLL}}},
+  };
+  return r;
+}
+
+// Always on the fixtures; on the whole shipped logs too when ../shared/data is beside the repository.
 TEST(ULogShipped, CountsAndTimestampsMatchIndependentValues) {
-  if (!fs::exists(DataDir())) GTEST_SKIP() << "no shipped logs: " << DataDir() << " is absent";
-  for (const auto& r : Refs()) {
-    SCOPED_TRACE(r.file);
-    const std::string path = DataDir() + "/" + r.file;
+  std::vector<std::pair<std::string, const LogRef*>> logs;
+  for (const auto& r : FixtureRefs()) logs.emplace_back(FixtureDir() + "/" + r.file, &r);
+  if (fs::exists(DataDir()))
+    for (const auto& r : Refs()) logs.emplace_back(DataDir() + "/" + r.file, &r);
+  else
+    RecordProperty("shared_data", "absent: fixtures only");
+  for (const auto& [path, rp] : logs) {
+    const auto& r = *rp;
+    SCOPED_TRACE(path);
     const auto c = ulog::CollectULogTopics(path, nullptr);
     EXPECT_TRUE(c.summary.header.magic_ok);
     EXPECT_EQ(c.summary.header.start_time_us, r.start_us);
@@ -166,8 +219,7 @@ TEST(ULogShipped, CountsAndTimestampsMatchIndependentValues) {
 }
 
 TEST(ULogShipped, FlattenedFieldsOfKnownTopics) {
-  const std::string path = DataDir() + "/rflymad-hil/TestCase_1_2000000000.ulg";
-  if (!fs::exists(path)) GTEST_SKIP() << "no shipped logs: " << path << " is absent";
+  const std::string path = FixtureDir() + "/rflymad-hil/TestCase_1_cut.ulg";  // t_log 9..21.5 s
   const auto c =
       ulog::CollectULogTopics(path, [](const std::string& t, std::uint8_t) { return t == "sensor_combined"; });
   const auto* sc = Topic(c, "sensor_combined");
@@ -182,12 +234,12 @@ TEST(ULogShipped, FlattenedFieldsOfKnownTopics) {
   EXPECT_EQ(f.min_size, 45u);  // trailing uint8_t[3] _padding0 not logged
   const auto* s = c.Find("sensor_combined");
   ASSERT_NE(s, nullptr);
-  ASSERT_EQ(s->rows(), 4950u);
-  // hover (samples 1500..3500, about 6..16 s): mean specific force z about -g
+  ASSERT_EQ(s->rows(), 2768u);
+  // hover (samples 200..2000, about 10..18 s): mean specific force z about -g
   double az = 0;
-  for (std::size_t i = 1500; i < 3500; ++i)
+  for (std::size_t i = 200; i < 2000; ++i)
     az += s->at(i, static_cast<std::size_t>(s->FieldIndex("accelerometer_m_s2[2]")));
-  EXPECT_NEAR(az / 2000.0, -9.8, 0.3);
+  EXPECT_NEAR(az / 1800.0, -9.8, 0.3);
   // a parameter change during the log has a time
   bool changed = false;
   for (const auto& [v, t] : c.parameters) changed = changed || t != 0;
@@ -341,8 +393,7 @@ TEST(ULogCorrupt, CutAtEveryOffsetNeverCrashes) {
 }
 
 TEST(ULogCorrupt, CutRealLogAtManyOffsets) {
-  const std::string path = DataDir() + "/px4/sample_log_small.ulg";
-  if (!fs::exists(path)) GTEST_SKIP() << "no shipped logs: " << path << " is absent";
+  const std::string path = FixtureDir() + "/px4/sample_log_small.ulg";
   const auto full = Slurp(path);
   std::uint64_t prev = 0;
   for (std::size_t n = 100000; n < full.size(); n += 37111) {
@@ -356,10 +407,9 @@ TEST(ULogCorrupt, CutRealLogAtManyOffsets) {
 }
 
 TEST(ULogCorrupt, ZeroedBlockIsSkippedAndReadingResumesAtSync) {
-  const std::string path = DataDir() + "/rflymad-hil/TestCase_1_2000000000.ulg";
-  if (!fs::exists(path)) GTEST_SKIP() << "no shipped logs: " << path << " is absent";
+  const std::string path = FixtureDir() + "/rflymad-hil/TestCase_1_cut.ulg";
   auto b = Slurp(path);
-  const std::size_t at = 1200000;
+  const std::size_t at = 400000;
   std::fill(b.begin() + at, b.begin() + at + 4096, 0);
   const auto c = Collect(b, false);
   ASSERT_GE(c.summary.skipped.size(), 1u);
@@ -369,8 +419,8 @@ TEST(ULogCorrupt, ZeroedBlockIsSkippedAndReadingResumesAtSync) {
   EXPECT_GE(s.offset + s.bytes, at + 4096);
   EXPECT_LT(s.bytes, 200000u);  // syncs are about 50 kB apart
   EXPECT_NE(s.reason.find("sync"), std::string::npos) << s.reason;
-  EXPECT_LT(c.summary.data_messages, 53059u);
-  EXPECT_GT(c.summary.data_messages, 50000u);
+  EXPECT_LT(c.summary.data_messages, 9504u);
+  EXPECT_GT(c.summary.data_messages, 8000u);
 }
 
 TEST(ULogCorrupt, BadSizeAndNonLetterTypeResync) {

@@ -1,4 +1,4 @@
-// End to end: `helisim import` (the built binary) on the shipped logs and on bad input.
+// End to end: `helisim import` (the built binary) on the fixtures cut from the shipped logs and on bad input.
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -15,12 +15,11 @@ using helisim::tools::test_util::Sh;
 using helisim::tools::test_util::Slurp;
 namespace fs = std::filesystem;
 
-using helisim::test_data::DataDir;
+using helisim::test_data::FixtureDir;
 std::string Tmp(const std::string& name) { return ::testing::TempDir() + "/helisim_import_" + name; }
 
 TEST(ImportCli, RflyMadToCsvAndList) {
-  const std::string log = DataDir() + "/rflymad-hil/TestCase_2_2000000001.ulg";
-  if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
+  const std::string log = FixtureDir() + "/rflymad-hil/TestCase_2_cut.ulg";
   const std::string out = Tmp("tc2.csv");
   const auto r = Sh("import " + log + " --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
@@ -40,14 +39,13 @@ TEST(ImportCli, RflyMadToCsvAndList) {
     EXPECT_NE(l.out.find(s), std::string::npos) << s << "\n" << l.out.substr(0, 3000);
 
   // --from/--to in t_log seconds and a fixed rate
-  const auto w = Sh("import " + log + " --out " + out + " --rate 100 --from 5 --to 6");
+  const auto w = Sh("import " + log + " --out " + out + " --rate 100 --from 12 --to 13");
   ASSERT_EQ(w.code, 0) << w.out;
-  EXPECT_NE(w.out.find("101 rows at 100 Hz, t_log 5.000 .. 6.000 s"), std::string::npos) << w.out;
+  EXPECT_NE(w.out.find("101 rows at 100 Hz, t_log 12.000 .. 13.000 s"), std::string::npos) << w.out;
 }
 
 TEST(ImportCli, AlfaFolder) {
-  const std::string dir = DataDir() + "/alfa";
-  if (!fs::exists(dir)) GTEST_SKIP() << "no shipped logs: " << dir << " is absent";
+  const std::string dir = FixtureDir() + "/alfa";
   const std::string out = Tmp("alfa.csv");
   const auto r = Sh("import " + dir + " --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
@@ -62,8 +60,7 @@ TEST(ImportCli, AlfaFolder) {
 // The real VTOL log's 1 s "airborne" segment is far too short for a p = 20 model: identify says so
 // (the model predicts its own data worse than their mean) and still writes the file.
 TEST(ImportCli, IdentifyWarnsOnAModelWorseThanTheMeanOnItsOwnData) {
-  const std::string log = DataDir() + "/px4/sample_log_small.ulg";
-  if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
+  const std::string log = FixtureDir() + "/px4/sample_log_small.ulg";
   const std::string csv = Tmp("small.csv"), bank = Tmp("small_bank.yaml");
   ASSERT_EQ(Sh("import " + log + " --out " + csv).code, 0);
   const auto r =
@@ -78,8 +75,7 @@ TEST(ImportCli, IdentifyWarnsOnAModelWorseThanTheMeanOnItsOwnData) {
 
 // --list on the SITL log: topics that carry no clock are said to, not given t_log -1.7e9 s
 TEST(ImportCli, ListSaysWhenATopicHasNoClock) {
-  const std::string log = DataDir() + "/px4/sample_px4_events.ulg";
-  if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
+  const std::string log = FixtureDir() + "/px4/sample_px4_events_cut.ulg";
   const auto l = Sh("import --list " + log);
   ASSERT_EQ(l.code, 0) << l.out;
   const auto at = l.out.find("rtl_time_estimate [0]");
@@ -90,8 +86,7 @@ TEST(ImportCli, ListSaysWhenATopicHasNoClock) {
 }
 
 TEST(ImportCli, TruncatedLogStillImportsAndReportsTheCut) {
-  const std::string log = DataDir() + "/px4/sample_log_small.ulg";
-  if (!fs::exists(log)) GTEST_SKIP() << "no shipped logs: " << log << " is absent";
+  const std::string log = FixtureDir() + "/px4/sample_log_small.ulg";
   std::ifstream in(log, std::ios::binary);
   std::string b{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   const std::string cut = Tmp("cut.ulg");
