@@ -9,6 +9,8 @@ add_library(helisim_campaign STATIC ${HELISIM_CAMPAIGN_SOURCES})
 target_include_directories(helisim_campaign PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(helisim_campaign PUBLIC helisim_sim helisim_logs PRIVATE helisim_module)
 target_compile_options(helisim_campaign PRIVATE ${HELISIM_WARNINGS})
+# where a log campaign finds the import maps without logs.maps (as `helisim import`)
+target_compile_definitions(helisim_campaign PRIVATE HELISIM_DEFAULT_MAPS_DIR="${PROJECT_SOURCE_DIR}/scenarios/maps")
 # Open MPI (initialised only under mpirun) and HDF5 (training export) are shared modules next to
 # the helisim executable, loaded only when used (common/module.h): libhelisim_mpi.so under mpirun,
 # libhelisim_hdf5.so on the first export.

@@ -1,10 +1,12 @@
 #include "campaign/campaign.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
 
+#include "campaign/log_campaign.h"
 #include "sensors/faults.h"
 #include "sensors/measurement.h"
 #include "sensors/rng.h"
@@ -126,6 +128,10 @@ RunPlan MakePlan(const Campaign& c, long method, long cell, long replicate, long
   p.sample = sample;
   const std::string stream = calibration ? "calibration" : "run";
   p.seed = RunSeed(c.seed, stream, sample);
+  if (c.log_base) {
+    PlanLogRun(c, &p);  // a window of a log and an onset inside it; no scenario
+    return p;
+  }
   const bool faulty = !calibration && !c.cells[static_cast<size_t>(cell)].fault_free();
   p.overrides.seed = p.seed;
   p.overrides.duration = c.duration;
@@ -297,11 +303,27 @@ Campaign LoadCampaign(const std::string& path) {
   if (version != kCampaignFormatVersion)
     top.Fail("format_version", "this helisim reads campaign format_version " + std::to_string(kCampaignFormatVersion));
   c.name = top.String("name", "campaign");
-  c.scenario_file = top.Resolve(top.RequiredString("scenario"));
+  const bool log_campaign = top.Has("logs");
+  if (log_campaign) {
+    // recorded logs instead of a scenario (log_campaign.h)
+    for (const char* k : {"scenario", "parameters", "duration", "methods"})
+      if (top.Has(k))
+        top.Fail(k, "not a key of a log campaign (its base is logs:, one bank: or identify:, and monitor:)");
+    c.log_base = ReadLogBase(top);
+    ParameterDistribution w;
+    w.key_path = "log_window";
+    w.values = {""};
+    w.where = c.log_base->where;
+    c.parameters.push_back(w);
+    w.key_path = "faults[0].start";
+    c.parameters.push_back(w);
+  } else {
+    c.scenario_file = top.Resolve(top.RequiredString("scenario"));
+  }
   c.seed = static_cast<uint64_t>(top.Integer("seed", 1, 0, std::numeric_limits<long>::max()));
   if (top.Has("duration")) c.duration = top.Number("duration", 0.0, 0.01, 1e6, "s");
 
-  {
+  if (!log_campaign) {
     common::YamlMap params = top.Map("parameters");
     std::set<std::string> seen;
     for (const std::string& key : params.Keys()) {
@@ -316,7 +338,8 @@ Campaign LoadCampaign(const std::string& path) {
   CampaignCell free_cell;
   free_cell.faults_yaml = "[]";
   free_cell.where = top.Location("fault_free_runs");
-  free_cell.runs = top.Integer("fault_free_runs", 0, 0, 100000000);
+  free_cell.runs =
+      top.Integer("fault_free_runs", log_campaign ? static_cast<long>(c.log_base->test.size()) : 0, 0, 100000000);
   c.cells.push_back(free_cell);
   if (top.Has("faults")) {
     common::YamlMap f = top.Map("faults");
@@ -327,7 +350,14 @@ Campaign LoadCampaign(const std::string& path) {
         f.Fail("channels", "unknown channel or sensor '" + ch + "' (known: " + sensors::KnownTargetsText() + ")");
       c.channels.push_back(ch);
     }
-    const double start = f.RequiredNumber("start", 0.0, 1e6, "s");
+    double start = 0.0;
+    if (!log_campaign) {
+      start = f.RequiredNumber("start", 0.0, 1e6, "s");
+    } else if (f.Has("start")) {
+      // s after each test window's start (default: drawn inside the window)
+      c.log_base->onset_where = f.Location("start");
+      c.log_base->onset_s = f.Number("start", 0.0, 0.0, 1e6, "s");
+    }
     std::optional<double> duration;
     if (f.Has("duration")) duration = f.Number("duration", 0.0, 1e-6, 1e9, "s");
     for (common::YamlMap t : f.MapList("types")) c.types.push_back(ReadFaultType(t));
@@ -360,10 +390,30 @@ Campaign LoadCampaign(const std::string& path) {
     f.Finish();
   }
 
+  if (log_campaign) {
+    // labelled events in the logs: one cell per label, one run per events window
+    std::vector<std::string> labels;
+    for (const auto& w : c.log_base->events)
+      if (std::find(labels.begin(), labels.end(), w.label) == labels.end()) labels.push_back(w.label);
+    for (const auto& lab : labels) {
+      CampaignCell cell;
+      cell.channel = lab;
+      cell.type_label = "event";
+      cell.faults_yaml = "[]";
+      cell.where = c.log_base->where;
+      for (const auto& w : c.log_base->events) cell.runs += w.label == lab ? 1 : 0;
+      c.cells.push_back(cell);
+    }
+  }
   if (top.Has("calibration")) {
     common::YamlMap m = top.Map("calibration");
     c.calibration.enabled = true;
-    c.calibration.runs = m.Integer("runs", 10, 1, 100000000);
+    if (log_campaign) {
+      if (m.Has("runs")) m.Fail("runs", "a log campaign has one calibration run per logs.calibration window");
+      if (c.log_base->calibration.empty()) m.FailHere("calibration: needs logs.calibration windows");
+    }
+    c.calibration.runs =
+        log_campaign ? static_cast<long>(c.log_base->calibration.size()) : m.Integer("runs", 10, 1, 100000000);
     c.calibration.false_alarms_per_hour = m.Number("false_alarms_per_hour", 1.0, 1e-9, 1e9, "1/h");
     c.calibration.margin = m.Number("margin", 1.2, 1.0, 100.0);
     c.calibration.min_tail_events = m.Number("min_tail_events", 5.0, 0.0, 1e9);
@@ -418,6 +468,19 @@ Campaign LoadCampaign(const std::string& path) {
       if (eval.count(RunSeed(c.seed, "calibration", i)))
         top.Fail("seed", "a calibration seed equals an evaluation seed; choose another campaign seed");
   }
+  if (log_campaign) {
+    // the logs are part of the campaign: their sizes enter the fingerprint
+    std::string sizes;
+    for (const auto& f : c.log_base->files) {
+      std::error_code ec;
+      sizes += f.path + "=" +
+               std::to_string(std::filesystem::is_directory(f.path) ? 0 : std::filesystem::file_size(f.path, ec)) +
+               "\n";
+    }
+    c.fingerprint = Fnv1a64(c.resolved_yaml + "\n---\n" + sizes);
+    ValidateLogCampaign(c);
+    return c;
+  }
   Validate(c);
   return c;
 }
@@ -447,6 +510,7 @@ RunPlan PlanCalibrationRun(const Campaign& c, long method, long index) {
 }
 
 sim::Scenario LoadRunScenario(const Campaign& c, const RunPlan& plan) {
+  if (c.log_base) throw sim::UsageError(c.file + ": a log campaign has no scenario (its runs are windows of logs)");
   return sim::LoadScenario(c.scenario_file, plan.overrides);
 }
 

@@ -130,10 +130,50 @@ struct CampaignOutputs {
   int histogram_bins = 20;
 };
 
+/// A log campaign's log (log_campaign.h): a helisim CSV, a ULog or a folder of per-topic CSV files.
+struct LogFileSpec {
+  std::string name;    ///< the key under logs.files
+  std::string path;    ///< resolved relative to the working directory
+  std::string map;     ///< map file ("" : chosen from logs.maps like `helisim import`)
+  double rate_hz = 0;  ///< import grid rate (0: the map's default)
+  std::string where;   ///< file:line:col of its entry
+};
+
+/// A time window of one log: [from_s, to_s] in s of the log's clock (t_log for imported logs, t for
+/// a helisim CSV), or the first airborne segment clipped to from/to.
+struct LogWindowSpec {
+  std::string log;  ///< a LogFileSpec name
+  double from_s = 0, to_s = 0;
+  bool airborne = false;     ///< the window is the log's first airborne segment (within from/to if given)
+  std::string label;         ///< events: the label column whose 0 -> 1 is the event
+  std::string key;           ///< e.g. "logs.test[1]"
+  std::string where;         ///< file:line:col of the entry
+  std::string Name() const;  ///< "<log>:<from>-<to>" (runs.csv's log_window)
+};
+
+/// The base of a log campaign: recorded logs instead of a scenario.
+struct LogBase {
+  std::string maps_dir;  ///< log maps (default: scenarios/maps of the source tree, as `helisim import`)
+  std::vector<LogFileSpec> files;
+  std::vector<LogWindowSpec> identification, calibration, test, events;
+  std::string bank_file;                     ///< given bank ("" : identified on the identification windows)
+  std::vector<std::string> inputs, outputs;  ///< identification: channels (per-output bank)
+  int markov_parameters = 20;
+  std::string monitor_file;  ///< the fdi: keys except bank ("" : defaults)
+  bool allow_overlap = false;
+  double warmup_s = 1.0;          ///< earliest onset after a test window's start, s
+  double onset_margin_s = 1.0;    ///< latest onset before a test window's end, s
+  std::optional<double> onset_s;  ///< faults.start given: onset this long after each window's start
+  std::string onset_where;        ///< file:line:col of faults.start
+  double event_pre_s = 0.2;       ///< events: alarms from this long before the label count as detections
+  std::string where;
+};
+
 struct Campaign {
   std::string file;  ///< the campaign file
   std::string name;
-  std::string scenario_file;  ///< resolved relative to the working directory
+  std::string scenario_file;        ///< resolved relative to the working directory ("" for a log campaign)
+  std::optional<LogBase> log_base;  ///< a log campaign (`logs:` instead of `scenario:`)
   uint64_t seed = 1;
   std::optional<double> duration;
   std::vector<ParameterDistribution> parameters;  ///< file order

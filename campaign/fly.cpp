@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "campaign/export.h"
+#include "campaign/log_campaign.h"
 #include "campaign/runner.h"
 #include "fdi/monitor.h"
 #include "sim/errors.h"
@@ -20,6 +21,7 @@ sim::Scenario PrepareCampaignScenario(const Campaign& c, const RunPlan& plan, co
 }
 
 RunRecord FlyCampaignRun(const Campaign& c, const RunPlan& plan, const RunContext& ctx) {
+  if (c.log_base) return RunLogCampaignRun(c, plan, ctx);  // windows of recorded logs
   try {
     const sim::Scenario s = PrepareCampaignScenario(c, plan, ctx);
     sim::RunOptions opt;

@@ -212,6 +212,19 @@ CampaignReport BuildCampaignReport(const Campaign& c, const std::string& dir,
     if (it == cell_index.end())
       throw sim::ScenarioError(dir + "/runs.csv: run " + std::to_string(r.run) + " names no cell of the campaign");
     CellAggregate& a = rep.cells[it->second];
+    if (r.fault_type == "event") {
+      CampaignReport::EventRun e;
+      e.run = r.run;
+      e.method = r.method;
+      e.label = r.fault_channel;
+      e.window = r.values.empty() ? "" : r.values[0];
+      e.status = r.status == "error" ? "error: " + r.status_reason : r.status_reason;
+      e.detected = r.detected;
+      e.detection_time_s = r.detection_time_s;
+      e.first_channel = r.isolated_channel;
+      e.channels = r.false_alarm_detail;
+      rep.events.push_back(e);
+    }
     ++a.runs;
     if (failed) {
       ++a.failed;
@@ -242,7 +255,7 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
   // per method and fault case: the seed paper's Tables 1-4
   std::vector<std::string> cases;
   for (size_t k = 1; k < c.cells.size(); ++k)
-    if (std::find(cases.begin(), cases.end(), c.cells[k].CaseName()) == cases.end())
+    if (c.cells[k].type_label != "event" && std::find(cases.begin(), cases.end(), c.cells[k].CaseName()) == cases.end())
       cases.push_back(c.cells[k].CaseName());
   int table = 0;
   for (const auto& m : c.methods) {
@@ -340,6 +353,24 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
                   common::FormatDouble(f.rate_lo()) + "," + common::FormatDouble(f.rate_hi()) + "," +
                   (it == th.end() ? "" : common::FormatDouble(it->second)) + "\n";
       }
+  }
+  // labelled events of the logs (log campaigns)
+  if (!rep.events.empty()) {
+    md +=
+        "## Labelled events in the logs\n\nDetection time: s from the label to the first alarm of any residual "
+        "(from logs.event_pre before it on; negative: before the label). Channels: every residual that alarmed "
+        "from then on (channel:alarms:peak).\n\n| Run | Method | Label | Window | Detected | Detection time (s) | "
+        "First alarm | Channels | Notes |\n|---:|---|---|---|---|---:|---|---|---|\n";
+    for (const auto& e : rep.events) {
+      std::string chans = e.channels;
+      for (auto& ch : chans)
+        if (ch == ';') ch = ' ';
+      md += "| " + std::to_string(e.run) + " | " + e.method + " | " + e.label + " | " + e.window + " | " +
+            (e.detected ? "yes" : "no") + " | " + (e.detected ? common::FormatFixed(e.detection_time_s, 3) : "-") +
+            " | " + (e.first_channel.empty() ? "-" : e.first_channel) + " | " + (chans.empty() ? "-" : chans) + " | " +
+            e.status + " |\n";
+    }
+    md += "\n";
   }
   // detection probability against magnitude; minimum detectable fault
   std::string dp = "method,type,channel,magnitude,runs,detected,probability,lo_95,hi_95\n";

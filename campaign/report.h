@@ -54,6 +54,14 @@ struct CampaignReport {
   std::vector<FalseAlarmAggregate> false_alarms;  ///< method, then residual channel (first-seen order)
   /// per method: channel -> calibrated threshold (empty without calibration)
   std::vector<std::map<std::string, double>> thresholds;
+  /// log campaigns: the runs over labelled events (case "event"), in run order
+  struct EventRun {
+    long run = 0;
+    std::string method, label, window, status, first_channel, channels;
+    bool detected = false;
+    double detection_time_s = -1;
+  };
+  std::vector<EventRun> events;
 };
 
 /// Quantile of the chi-square distribution with k degrees of freedom (k > 0), by bisection on the

@@ -11,10 +11,12 @@
 
 #include "campaign/campaign.h"
 #include "campaign/export.h"
+#include "campaign/log_campaign.h"
 #include "campaign/mpi.h"
 #include "campaign/report.h"
 #include "campaign/runner.h"
 #include "common/file.h"
+#include "fdi/io/model_io.h"
 #include "sim/errors.h"
 #include "sim/run.h"
 #include "sim/summary.h"
@@ -184,7 +186,13 @@ int DoCampaign(const CampaignArgs& a) {
     if (!lead) std::exit(2);  // rank 0 reports it
     throw;
   }
-  if (a.replay >= 0) return DoReplay(a, c);
+  if (a.replay >= 0) {
+    if (c.log_base)
+      throw sim::UsageError(a.file +
+                            ": --replay flies a scenario; a log campaign's run is a window of a log: "
+                            "run helisim fdi on it (its log_window and faults[0].start are in runs.csv)");
+    return DoReplay(a, c);
+  }
   std::unique_ptr<campaign::CampaignComm> comm = mpi ? campaign::StartMpiIfLaunched(nullptr, nullptr) : nullptr;
   const int rank = comm ? comm->rank() : 0;
   const int size = comm ? comm->size() : 1;
@@ -226,6 +234,12 @@ int DoCampaign(const CampaignArgs& a) {
     std::fprintf(stderr, "campaign: %ld of %ld runs done%s; finish with: helisim campaign %s --out %s --resume\n",
                  s.done, s.total, s.interrupted ? " (interrupted)" : "", a.file.c_str(), a.out.c_str());
     return s.interrupted ? 130 : 0;
+  }
+  if (c.log_base) {
+    // the bank the log campaign ran (identified on its identification windows, or the given one)
+    const auto data = campaign::LogData(c);
+    fdi::WriteBankFile(data->bank, a.out + "/bank.yaml");
+    std::printf("log campaign: bank %s, written to %s/bank.yaml\n", data->identification.c_str(), a.out.c_str());
   }
   const campaign::CampaignReport rep = campaign::BuildCampaignReport(c, a.out, s.thresholds);
   campaign::WriteCampaignTables(c, rep, a.out);
