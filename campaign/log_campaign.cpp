@@ -488,7 +488,7 @@ RunRecord RunLogCampaignRun(const Campaign& c, const RunPlan& plan, const RunCon
       }
       res.faults.push_back(f);
       for (const auto& ch : order) res.false_alarms.push_back({ch, counts[ch], 0.0});
-      res.status_reason += "; label " + w->label + " at " + common::FormatDouble(t_label + l.clock_offset) + " s; " +
+      res.status_reason += "; label " + w->label + " at " + common::FormatFixed(t_label + l.clock_offset, 3) + " s; " +
                            std::to_string(before) + " alarm(s) before it";
     } else {
       res.faults = r.faults;

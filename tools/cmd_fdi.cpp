@@ -188,6 +188,15 @@ int DoCalibrate(const CalibrateArgs& a) {
   for (const auto& c : report.channels)
     std::printf("  %-10s %12.5g %12.5g %9s %12.5g %10ld %12.3g\n", c.channel.c_str(), c.threshold, c.level,
                 c.method.c_str(), c.max_statistic, c.crossings_at_threshold, c.expected_per_hour);
+  // how much data the rate needs: with no alarm in T hours the one-sided 95 % upper bound on a
+  // Poisson rate is -ln(0.05) / T = 3.0 / T, so showing `rate` takes at least 3.0 / rate hours
+  const double need_h = -std::log(0.05) / a.rate;
+  std::printf(
+      "data needed: %.3g fault-free hours show %g alarms per hour (0 alarms in T hours bound the rate by 3.0/T at "
+      "95 %%); this calibration has %.3g h (%.1f s), %s\n",
+      need_h, a.rate, report.hours, report.hours * 3600.0,
+      report.hours >= need_h ? "enough"
+                             : ("a factor " + common::FormatFixed(need_h / report.hours, 0) + " short").c_str());
   if (a.rate * report.hours < co.min_tail_events)
     std::printf(
         "note: %g alarms per hour over %.4g h is fewer than %g crossings: the levels are extrapolated from the "
