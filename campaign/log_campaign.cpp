@@ -487,7 +487,12 @@ RunRecord RunLogCampaignRun(const Campaign& c, const RunPlan& plan, const RunCon
         ++counts[e.channel];
       }
       res.faults.push_back(f);
-      for (const auto& ch : order) res.false_alarms.push_back({ch, counts[ch], 0.0});
+      for (const auto& ch : order) {
+        double peak = 0.0;  // the channel's largest persistent statistic over the window
+        for (const auto& fa : r.false_alarms)
+          if (fa.channel == ch) peak = fa.peak_statistic;
+        res.false_alarms.push_back({ch, counts[ch], peak});
+      }
       res.status_reason += "; label " + w->label + " at " + common::FormatFixed(t_label + l.clock_offset, 3) + " s; " +
                            std::to_string(before) + " alarm(s) before it";
     } else {

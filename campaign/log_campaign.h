@@ -41,7 +41,7 @@
 /// when any residual alarmed from event_pre before the label on, detection_time_s from the label to
 /// the first such alarm (negative: before the label), isolated_channel the residual of that alarm,
 /// false_alarms the alarms before, false_alarm_detail every residual that alarmed from then on
-/// (channel:alarms:peak).
+/// (channel:alarms:peak, the peak of its persistent statistic over the whole window).
 
 #include <memory>
 #include <string>

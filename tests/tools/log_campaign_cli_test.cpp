@@ -26,14 +26,22 @@ namespace fs = std::filesystem;
 using test_util::Sh;
 using test_util::Slurp;
 
+// One scratch folder per process (ctest runs each test in a process of its own, in parallel),
+// removed when the process ends.
+struct ScratchDir {
+  std::string path = ::testing::TempDir() + "/helisim_log_campaign_" + std::to_string(getpid());
+  ScratchDir() {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
 std::string Dir() {
-  static const std::string d = [] {
-    const std::string p = ::testing::TempDir() + "/helisim_log_campaign";
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
+  static const ScratchDir d;
+  return d.path;
 }
 
 std::string Write(const std::string& name, const std::string& text) {
