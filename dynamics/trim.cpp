@@ -100,14 +100,16 @@ bool Newton(Vec9* z, const Setup& s, const VehicleParams& p, const Environment& 
 }  // namespace
 
 TrimResult Trim(const TrimRequest& req, const VehicleParams& p, const Environment& env) {
-  if (!std::isfinite(req.speed) || !std::isfinite(req.heading) || !std::isfinite(req.climb_rate) ||
-      !req.wind_W.allFinite() || !std::isfinite(req.altitude)) {
+  if (!std::isfinite(req.speed) || !std::isfinite(req.lateral_speed) || !std::isfinite(req.heading) ||
+      !std::isfinite(req.climb_rate) || !req.wind_W.allFinite() || !std::isfinite(req.altitude)) {
     throw TrimError("Invalid trim request: all fields must be finite.");
   }
   if (!env.aerodynamics) {
     throw TrimError("Invalid trim request: no trim exists with env.aerodynamics = false.");
   }
-  const Eigen::Vector3d v_W(req.speed * std::cos(req.heading), req.speed * std::sin(req.heading), -req.climb_rate);
+  Eigen::Vector3d v_W(req.speed * std::cos(req.heading), req.speed * std::sin(req.heading), -req.climb_rate);
+  if (req.lateral_speed != 0.0)
+    v_W += Eigen::Vector3d(-std::sin(req.heading), std::cos(req.heading), 0.0) * req.lateral_speed;
 
   // continuation from hover in the air and ground velocities
   const double v_max = std::max((v_W - req.wind_W).norm(), v_W.norm());

@@ -14,9 +14,11 @@
 
 namespace helisim::dynamics {
 
-/// What to trim for. Ground velocity in W: v_W = (speed cos(heading), speed sin(heading), -climb_rate).
+/// What to trim for. Ground velocity in W: v_W = (speed cos(heading), speed sin(heading), -climb_rate)
+/// + lateral_speed (-sin(heading), cos(heading), 0) (sideward flight).
 struct TrimRequest {
   double speed = 0.0;                                ///< m/s, horizontal ground speed along the heading; 0 = hover
+  double lateral_speed = 0.0;                        ///< m/s, horizontal ground speed to the right of the heading
   double heading = 0.0;                              ///< rad, yaw angle psi (nose direction, from north towards east)
   double climb_rate = 0.0;                           ///< m/s, positive up
   Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();  ///< m/s, steady wind (air-mass velocity, NED)
