@@ -32,6 +32,9 @@ double FreshFlag(const S& s, int g) { return s.readings.fresh[static_cast<size_t
 double NavEuler(const S& s, int j) { return s.nav_euler[j]; }
 double NavVelocity(const S& s, int j) { return s.nav.v_W[j]; }
 double NavPosition(const S& s, int j) { return s.nav.p_W[j]; }
+double RefPosition(const S& s, int j) { return s.ref.p_W[j]; }
+double RefVelocity(const S& s, int j) { return s.ref.v_W[j]; }
+double RefYaw(const S& s, int) { return s.ref.heading; }
 double Label(const S& s, int c) { return s.labels[static_cast<size_t>(c)]; }
 bool Stepped(const S& s) { return s.monitor && s.monitor->samples() > 0; }
 double FdiResidual(const S& s, int r) { return Stepped(s) ? s.monitor->residual()[r] : std::nan(""); }
@@ -133,6 +136,16 @@ void WriteFdiValues(const fdi::FdiMonitor& monitor, bool with_statistic, std::ve
 LogSchema::LogSchema(const Scenario& s) {
   fields_ = BaseLogFields();
   for (int c : FaultyChannels(s)) fields_.push_back({FaultColumn(static_cast<sensors::Channel>(c)), Label, c});
+  if (s.moving_reference()) {  // a hover's log keeps its columns
+    const char* const doc = "the reference trajectory at t (sim/reference.h)";
+    fields_.push_back({{logcol::kRefPosX, "m", doc}, RefPosition, 0});
+    fields_.push_back({{logcol::kRefPosY, "m", doc}, RefPosition, 1});
+    fields_.push_back({{logcol::kRefPosZ, "m", doc}, RefPosition, 2});
+    fields_.push_back({{logcol::kRefVelX, "m/s", doc}, RefVelocity, 0});
+    fields_.push_back({{logcol::kRefVelY, "m/s", doc}, RefVelocity, 1});
+    fields_.push_back({{logcol::kRefVelZ, "m/s", doc}, RefVelocity, 2});
+    fields_.push_back({{logcol::kRefYaw, "rad", doc}, RefYaw, 0});
+  }
   if (s.fdi.enabled) {
     const bool with_statistic = s.fdi.monitor.detector.type != fdi::DetectorType::kThreshold;
     const std::vector<std::string> residuals = fdi::ResidualChannels(s.fdi.bank, s.fdi.monitor);

@@ -57,6 +57,13 @@ inline constexpr const char* kEstPosX = "est_pos_x";
 inline constexpr const char* kEstPosY = "est_pos_y";
 inline constexpr const char* kEstPosZ = "est_pos_z";
 inline constexpr const char* kFdiEnvelope = "fdi_envelope";
+inline constexpr const char* kRefPosX = "ref_pos_x";
+inline constexpr const char* kRefPosY = "ref_pos_y";
+inline constexpr const char* kRefPosZ = "ref_pos_z";
+inline constexpr const char* kRefVelX = "ref_vel_x";
+inline constexpr const char* kRefVelY = "ref_vel_y";
+inline constexpr const char* kRefVelZ = "ref_vel_z";
+inline constexpr const char* kRefYaw = "ref_yaw";
 /// fault_<channel>: 1 where a fault is active on the channel.
 std::string Fault(sensors::Channel c);
 /// <group>_new: a fresh sample of the group arrived.

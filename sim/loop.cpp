@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "dynamics/linearize.h"
 #include "sensors/suite.h"
@@ -34,6 +35,26 @@ class StageTimer {
 
 }  // namespace
 
+ReferenceTrajectory PlanReference(const Scenario& s, double z_ground) {
+  std::vector<Setpoint> sps = s.setpoints;
+  for (auto& sp : sps) sp.p_W.z() += z_ground;  // set-point altitudes are above the local ground
+  // on the ground the reference starts where the c.g. rests (not at the ground itself), so that a
+  // take-off's climb starts from the skids rather than from pushing them into the ground
+  Eigen::Vector3d p0 = sps[0].p_W;
+  if (s.moving_reference() && s.initial.altitude <= s.vehicle.skid_height + dynamics::kOnGroundMargin)
+    p0.z() = std::min(p0.z(), z_ground - s.vehicle.skid_height);
+  ReferenceTrajectory ref(p0, sps[0].heading);
+  if (sps[0].v_W.norm() > 0.0) ref.AddSetpoint(0.0, sps[0].p_W, sps[0].v_W, sps[0].heading, s.reference);
+  for (size_t i = 1; i < sps.size(); ++i)
+    ref.AddSetpoint(sps[i].t0, sps[i].p_W, sps[i].v_W, sps[i].heading, s.reference);
+  if (!s.mission.empty()) {
+    Mission m = s.mission;
+    for (auto& it : m.items) it.p_W.z() += z_ground;
+    ref.AddMission(m, s.reference);
+  }
+  return ref;
+}
+
 ClosedLoop::ClosedLoop(const Scenario& s, const Options& o) : sc_(s), o_(o), n_ticks_(s.ticks()) {
   const double dt = s.dt();
   world_ = std::make_unique<World>(s.world);
@@ -52,25 +73,32 @@ ClosedLoop::ClosedLoop(const Scenario& s, const Options& o) : sc_(s), o_(o), n_t
     throw SetupError(std::string("hover trim failed: ") + e.what());
   }
   trim_ = hover.trim;
-  // The controller is designed about trim in still air at heading 0 (it works in the heading frame).
-  dynamics::TrimRequest design_req;
-  design_req.altitude = s.initial.altitude;
-  dynamics::TrimResult design_trim;
-  try {
-    design_trim = dynamics::Trim(design_req, s.vehicle, s.environment);
-  } catch (const dynamics::TrimError& e) {
-    throw SetupError(std::string("hover trim for controller design failed: ") + e.what());
+  // The reference trajectory (set-point altitudes are above the local ground), then the
+  // controller: designed about trims in still air at heading 0 (it works in the heading frame), at
+  // hover and at every node of the gain grid the reference's velocity will visit (sampled at the
+  // ticks), each checked stable on the full linearization and designed once per process.
+  const ReferenceTrajectory reference = PlanReference(s, z_ground);
+  auto schedule = std::make_shared<GainSchedule>(s.controller, s.vehicle, s.environment, dt, s.initial.altitude);
+  if (!reference.constant()) {
+    std::vector<Eigen::Vector3d> v_H;
+    v_H.reserve(static_cast<size_t>(n_ticks_) + 1);
+    for (long k = 0; k <= n_ticks_; ++k) {
+      const ReferenceSample r = reference.Sample(static_cast<double>(k) * dt);
+      const double c = std::cos(r.heading), sn = std::sin(r.heading);
+      v_H.emplace_back(c * r.v_W.x() + sn * r.v_W.y(), -sn * r.v_W.x() + c * r.v_W.y(), r.v_W.z());
+    }
+    schedule->Require(v_H);
   }
-  const dynamics::LinearModel lin =
-      dynamics::Linearize(design_trim.x, design_trim.u, dynamics::Wind{}, s.vehicle, s.environment);
-  HoverController controller(s.controller, design_trim, lin, s.vehicle, dt);
+  const ControllerDesign* hover_design =
+      schedule->At({schedule->grid().HoverIndex(0), schedule->grid().HoverIndex(1), schedule->grid().HoverIndex(2)});
+  dynamics::State design_trim_x = dynamics::State::Zero();
+  design_trim_x[dynamics::kA1] = hover_design->flap_trim[0];
+  design_trim_x[dynamics::kB1] = hover_design->flap_trim[1];
+  FlightController controller(s.controller, s.tracking, schedule, s.vehicle, dt);
 
   dynamics::State& x = s_.x;
   x = hover.x0;
-  std::vector<Setpoint> setpoints = s.setpoints;
-  for (auto& sp : setpoints) sp.p_W.z() += z_ground;  // set-point altitudes are above the local ground
-  control_ = std::make_unique<ControlStage>(std::move(controller), std::move(setpoints), s.manoeuvres, s.vehicle,
-                                            design_trim.x);
+  control_ = std::make_unique<ControlStage>(std::move(controller), reference, s.manoeuvres, s.vehicle, design_trim_x);
 
   plant_ = std::make_unique<HelicopterOde>(s.vehicle, s.environment, s.skids, *world_);
   integrate_ = std::make_unique<IntegrateStage>(plant_.get(), s.integrator, dt, s.skids.max_touchdown_speed);
@@ -152,7 +180,7 @@ void ClosedLoop::Finish() {
   events.push_back({rec_.status_time(), "status", "", RunStatusName(rec_.status()) + ": " + rec_.status_reason()});
 }
 
-const HoverController& ClosedLoop::controller() const { return control_->controller(); }
+const FlightController& ClosedLoop::controller() const { return control_->controller(); }
 long ClosedLoop::ticks() const { return integrate_->ticks(); }
 IntegratorStats ClosedLoop::integrator_stats() const { return integrate_->stats(); }
 std::string ClosedLoop::navigation_stats() const { return navigate_->UpdateStats(); }

@@ -9,7 +9,7 @@
 ///   2. navigate   the navigation filter updates (or the truth passes through)
 ///   3. fdi        the FDI bank steps on u_{k-1} and these samples
 ///   4. safety     the limits on x_k; a breach ends the run with its status
-///   5. control    the controller and the manoeuvres set u_k
+///   5. control    the reference at t_k, the controller and the manoeuvres set u_k
 ///   6. wind       the wind model steps to the wind over [t_k, t_k+1)
 ///   7. integrate  from t_k to t_{k+1} with u_k and that wind held
 ///   8. log        row k: t_k, u_{k-1} (the input in force at t_k), x_k, the wind at t_k
@@ -43,6 +43,10 @@ struct StageTimes {
   double log = 0.0;
 };
 
+/// The scenario's reference trajectory: its set-points (or mission) planned from the initial hover;
+/// altitudes are above the ground at the start point (z_ground, NED).
+ReferenceTrajectory PlanReference(const Scenario& s, double z_ground);
+
 class ClosedLoop {
  public:
   struct Options {
@@ -72,7 +76,8 @@ class ClosedLoop {
   const TickSignals& signals() const { return s_; }
   const RunRecorder& recorder() const { return rec_; }
   const dynamics::TrimResult& trim() const { return trim_; }
-  const HoverController& controller() const;
+  const FlightController& controller() const;
+  const ReferenceTrajectory& reference() const { return control_->reference(); }
   const StageTimes& stage_times() const { return times_; }
   /// s of simulated flight so far (the stop's time when it lies after the last tick).
   double duration_flown() const { return duration_flown_; }

@@ -315,6 +315,50 @@ Setpoint ReadSetpoint(common::YamlMap m, const InitialCondition& ic) {
   return sp;
 }
 
+void ReadReference(common::YamlMap m, ReferenceLimits* r, TrackingLimits* t) {
+  r->max_speed = m.Number("max_speed", r->max_speed, 0.1, 30.0, "m/s");
+  r->max_climb_rate = m.Number("max_climb_rate", r->max_climb_rate, 0.05, 5.0, "m/s");
+  r->max_acceleration = m.Number("max_acceleration", r->max_acceleration, 0.05, 5.0, "m/s^2");
+  r->max_jerk = m.Number("max_jerk", r->max_jerk, 0.05, 50.0, "m/s^3");
+  r->max_vertical_acc = m.Number("max_vertical_acc", r->max_vertical_acc, 0.05, 5.0, "m/s^2");
+  r->max_vertical_jerk = m.Number("max_vertical_jerk", r->max_vertical_jerk, 0.05, 50.0, "m/s^3");
+  r->max_yaw_rate = m.Number("max_yaw_rate_deg", r->max_yaw_rate / kDeg, 1.0, 180.0, "deg/s") * kDeg;
+  r->max_yaw_acc = m.Number("max_yaw_acc_deg", r->max_yaw_acc / kDeg, 1.0, 720.0, "deg/s^2") * kDeg;
+  r->max_yaw_jerk = m.Number("max_yaw_jerk_deg", r->max_yaw_jerk / kDeg, 1.0, 3600.0, "deg/s^3") * kDeg;
+  t->max_pos_error = m.Number("max_pos_error", t->max_pos_error, 0.1, 1e3, "m");
+  t->max_vel_error = m.Number("max_vel_error", t->max_vel_error, 0.1, 1e3, "m/s");
+  t->max_command_tilt = m.Number("max_command_tilt_deg", t->max_command_tilt / kDeg, 1.0, 60.0, "deg") * kDeg;
+  m.Finish();
+}
+
+MissionItem ReadMissionItem(common::YamlMap m, const InitialCondition& ic) {
+  MissionItem it;
+  const std::string type = m.Choice("type", "waypoint", {"waypoint", "forward_backward", "up_down"});
+  if (type == "waypoint") {
+    it.type = MissionItemType::kWaypoint;
+    it.p_W.x() = m.Number("north", ic.north, -1e5, 1e5, "m");
+    it.p_W.y() = m.Number("east", ic.east, -1e5, 1e5, "m");
+    it.p_W.z() = -m.Number("altitude", ic.altitude, 0.0, 3000.0, "m");
+    it.has_heading = m.Has("heading_deg");
+    if (it.has_heading) it.heading = m.Number("heading_deg", 0.0, -360.0, 360.0, "deg") * kDeg;
+    it.speed = m.Number("speed", it.speed, 0.1, 30.0, "m/s");
+    it.climb_rate = m.Number("climb_rate", 2.0, 0.05, 5.0, "m/s");
+  } else if (type == "forward_backward") {
+    it.type = MissionItemType::kForwardBackward;
+    it.distance = m.RequiredNumber("distance", 0.1, 1e4, "m");
+    it.speed = m.RequiredNumber("speed", 0.1, 30.0, "m/s");
+    it.repeat = static_cast<int>(m.Integer("repeat", 1, 1, 1000));
+  } else {
+    it.type = MissionItemType::kUpDown;
+    it.height = m.RequiredNumber("height", 0.1, 1e3, "m");
+    it.climb_rate = m.RequiredNumber("climb_rate", 0.05, 5.0, "m/s");
+    it.repeat = static_cast<int>(m.Integer("repeat", 1, 1, 1000));
+  }
+  it.hold = m.Number("hold", 0.0, 0.0, 1e5, "s");
+  m.Finish();
+  return it;
+}
+
 Manoeuvre ReadManoeuvre(common::YamlMap m) {
   Manoeuvre man;
   const std::string type = m.Choice("type", "3211", {"3211", "doublet", "sweep"});
@@ -341,6 +385,10 @@ Manoeuvre ReadManoeuvre(common::YamlMap m) {
 }  // namespace
 
 long Scenario::ticks() const { return std::lround(duration * control_rate); }
+
+bool Scenario::moving_reference() const {
+  return setpoints.size() > 1 || !mission.empty() || setpoints[0].v_W.norm() > 0.0;
+}
 
 Scenario LoadScenario(const std::string& path, const ScenarioOverrides& overrides) {
   common::Overrides ov = overrides.key_paths;
@@ -384,6 +432,16 @@ Scenario LoadScenario(const std::string& path, const ScenarioOverrides& override
       s.setpoints[0] = sp;
     else
       s.setpoints.push_back(sp);
+  }
+  // reference: and mission: are read only when present (a hover scenario resolves as before)
+  if (top.Has("reference")) ReadReference(top.Map("reference"), &s.reference, &s.tracking);
+  if (top.Has("mission")) {
+    if (s.setpoints.size() > 1) top.Fail("mission", "give either setpoints or a mission, not both");
+    common::YamlMap m = top.Map("mission");
+    s.mission.start = m.Number("start", 0.0, 0.0, 1e6, "s");
+    for (common::YamlMap item : m.MapList("items")) s.mission.items.push_back(ReadMissionItem(item, s.initial));
+    if (s.mission.items.empty()) m.Fail("items", "a mission needs at least one item");
+    m.Finish();
   }
   for (common::YamlMap m : top.MapList("manoeuvres")) s.manoeuvres.push_back(ReadManoeuvre(m));
   ReadSafety(top.Map("safety"), &s.safety);

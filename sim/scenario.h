@@ -14,8 +14,19 @@
 /// integrator: {method: arkode_erk, rtol: 1.0e-4, atol: 1.0e-6}
 /// wind: {...}                   # mean wind, Dryden turbulence, discrete gusts (sim/wind.h)
 /// controller: {...}             # LQR weights (sim/controller.h)
-/// setpoints:                    # optional; the first one holds the initial position
+/// setpoints:                    # optional; the first one holds the initial position; each becomes
 ///   - {t: 60, north: 5, east: 0, altitude: 20, heading_deg: 0, v_north: 0, v_east: 0, v_down: 0}
+///                               # a smooth limited trajectory (sim/reference.h)
+/// mission:                      # optional, instead of setpoints: legs flown in turn (sim/reference.h)
+///   start: 5
+///   items:
+///     - {type: waypoint, north: 60, east: 0, altitude: 20, heading_deg: 0, speed: 10, hold: 2}
+///     - {type: forward_backward, distance: 60, speed: 8, hold: 3, repeat: 1}
+///     - {type: up_down, height: 10, climb_rate: 1.5, hold: 3, repeat: 1}
+/// reference:                    # optional: the trajectory's and the tracking's limits
+///   {max_speed: 5, max_climb_rate: 2, max_acceleration: 2, max_jerk: 2, max_vertical_acc: 1,
+///    max_vertical_jerk: 2, max_yaw_rate_deg: 28.6, max_yaw_acc_deg: 28.6, max_yaw_jerk_deg: 57.3,
+///    max_pos_error: 5, max_vel_error: 3, max_command_tilt_deg: 25}
 /// manoeuvres:
 ///   - {type: "3211", channel: lon, start: 20, amplitude: 0.01, unit_time: 0.5}
 ///   - {type: doublet, channel: ped, start: 80, amplitude: 0.05, unit_time: 0.5}
@@ -50,6 +61,7 @@
 #include "sim/integrator.h"
 #include "sim/manoeuvre.h"
 #include "sim/navigation.h"
+#include "sim/reference.h"
 #include "sim/wind.h"
 #include "sim/world.h"
 
@@ -121,6 +133,9 @@ struct Scenario {
   std::vector<GustParams> gusts;
   ControllerParams controller;
   std::vector<Setpoint> setpoints;  ///< sorted by t0; [0] is the initial hover at t0 = 0
+  Mission mission;                  ///< mission: (empty when absent)
+  ReferenceLimits reference;        ///< reference: limits of the trajectory
+  TrackingLimits tracking;          ///< reference: limits of the tracking
   std::vector<Manoeuvre> manoeuvres;
   SafetyLimits safety;
   sensors::SensorParams sensors;           ///< sensors: (or the file the vehicle file names)
@@ -133,6 +148,9 @@ struct Scenario {
   std::string resolved_yaml;               ///< the scenario with every default filled in
 
   double dt() const { return 1.0 / control_rate; }
+  /// True if the reference moves: set-points beyond the initial hover, or a mission (the log then
+  /// has the reference's columns).
+  bool moving_reference() const;
   long ticks() const;  ///< number of control intervals in `duration`
 };
 

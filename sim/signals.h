@@ -10,7 +10,7 @@
 ///   navigate   nav (from the readings, or the truth passed through)
 ///   fdi        declared, the monitor's residuals (read by the log)
 ///   safety     integrate (false on the last tick and once the run stops)
-///   control    u (held over [t_k, t_k+1))
+///   control    ref (the reference at t_k), u (held over [t_k, t_k+1))
 ///   wind       wind (held over [t_k, t_k+1))
 ///   integrate  x_next
 ///   log        the row of t_k
@@ -68,6 +68,7 @@ struct TickSignals {
   bool integrate = false;  ///< advance to t_{k+1} (false on the last tick and once the run stopped)
 
   // --- control, wind ---
+  ReferenceSample ref;   ///< the reference trajectory at t_k
   dynamics::Controls u;  ///< inputs held over [t_k, t_{k+1})
   dynamics::Wind wind;   ///< wind held over [t_k, t_{k+1})
 

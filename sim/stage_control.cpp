@@ -1,33 +1,24 @@
-// Stages 5 and 6 of the tick: the controller and the manoeuvres set the inputs; the wind steps.
+// Stages 5 and 6 of the tick: the reference, the controller and the manoeuvres set the inputs; the
+// wind steps.
 #include "sim/stages.h"
 
 namespace helisim::sim {
-namespace {
-
-const Setpoint& ActiveSetpoint(const std::vector<Setpoint>& sps, double t) {
-  size_t i = 0;
-  while (i + 1 < sps.size() && sps[i + 1].t0 <= t + 1e-9) ++i;
-  return sps[i];
-}
-
-}  // namespace
-
-ControlStage::ControlStage(HoverController controller, std::vector<Setpoint> setpoints,
+ControlStage::ControlStage(FlightController controller, ReferenceTrajectory reference,
                            std::vector<Manoeuvre> manoeuvres, const dynamics::VehicleParams& vehicle,
                            const dynamics::State& design_trim_state)
     : controller_(std::move(controller)),
-      setpoints_(std::move(setpoints)),
+      reference_(std::move(reference)),
       manoeuvres_(std::move(manoeuvres)),
       vehicle_(vehicle),
       trim_flap_(design_trim_state[dynamics::kA1], design_trim_state[dynamics::kB1]) {}
 
 void ControlStage::Run(TickSignals& s) {
-  const Setpoint& sp = ActiveSetpoint(setpoints_, s.t);
+  s.ref = reference_.Sample(s.t);
   if (s.k == 0) {
     const Eigen::Vector2d flap_err(s.x[dynamics::kA1] - trim_flap_[0], s.x[dynamics::kB1] - trim_flap_[1]);
-    controller_.Initialize(s.t, s.nav, sp, s.u_prev, flap_err);
+    controller_.Initialize(s.nav, s.ref, s.u_prev, flap_err);
   }
-  const dynamics::Controls u_ctrl = controller_.Update(s.t, s.nav, sp);
+  const dynamics::Controls u_ctrl = controller_.Update(s.nav, s.ref);
   const dynamics::Controls man = ManoeuvreOffsets(manoeuvres_, s.t);
   dynamics::Controls u;
   u.col = u_ctrl.col + man.col;

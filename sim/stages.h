@@ -27,6 +27,7 @@
 #include "sim/navigation.h"
 #include "sim/outcome.h"
 #include "sim/plant.h"
+#include "sim/reference.h"
 #include "sim/signals.h"
 #include "sim/wind.h"
 #include "sim/world.h"
@@ -123,18 +124,19 @@ class SafetyStage {
   long n_ticks_;
 };
 
-/// 5. Control: the controller (on the navigation estimate and the active set-point) plus the
-/// manoeuvres' offsets, saturated, give s.u.
+/// 5. Control: the reference trajectory sampled at t_k (s.ref), the flight controller on the
+/// navigation estimate and that reference, plus the manoeuvres' offsets, saturated, give s.u.
 class ControlStage {
  public:
-  ControlStage(HoverController controller, std::vector<Setpoint> setpoints, std::vector<Manoeuvre> manoeuvres,
+  ControlStage(FlightController controller, ReferenceTrajectory reference, std::vector<Manoeuvre> manoeuvres,
                const dynamics::VehicleParams& vehicle, const dynamics::State& design_trim_state);
   void Run(TickSignals& s);
-  const HoverController& controller() const { return controller_; }
+  const FlightController& controller() const { return controller_; }
+  const ReferenceTrajectory& reference() const { return reference_; }
 
  private:
-  HoverController controller_;
-  std::vector<Setpoint> setpoints_;
+  FlightController controller_;
+  ReferenceTrajectory reference_;
   std::vector<Manoeuvre> manoeuvres_;
   const dynamics::VehicleParams& vehicle_;
   Eigen::Vector2d trim_flap_;  // a1, b1 of the design trim

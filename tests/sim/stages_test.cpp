@@ -252,16 +252,15 @@ TEST(ControlStage, HoldsTrimAtTheTrimPointAndAddsTheManoeuvres) {
   Hover h;
   const dynamics::LinearModel lin =
       dynamics::Linearize(h.trim.x, h.trim.u, dynamics::Wind{}, h.sc.vehicle, h.sc.environment);
-  HoverController ctrl(h.sc.controller, h.trim, lin, h.sc.vehicle, h.sc.dt());
-  Setpoint sp;
-  sp.p_W = Eigen::Vector3d(0, 0, -20.0);
+  const HoverController hover(h.sc.controller, h.trim, lin, h.sc.vehicle, h.sc.dt());
+  const ReferenceTrajectory ref(Eigen::Vector3d(0, 0, -20.0), 0.0);
   Manoeuvre m;
   m.type = ManoeuvreType::kDoublet;
   m.channel = Channel::kPed;
   m.start = 0.0;
   m.amplitude = 0.05;
   m.unit_time = 0.5;
-  ControlStage control(ctrl, {sp}, {m}, h.sc.vehicle, h.trim.x);
+  ControlStage control(hover.flight(), ref, {m}, h.sc.vehicle, h.trim.x);
   h.s.nav.p_W = h.s.x.segment<3>(dynamics::kPosN);
   h.s.nav.q_WB = dynamics::AttitudeOf(h.s.x).normalized();
   h.s.nav.v_W = h.s.nav.q_WB * h.s.x.segment<3>(dynamics::kVelU);
