@@ -5,6 +5,8 @@
 #include "common/controls.h"
 #include "sensors/measurement.h"
 #include "sim/log_schema.h"
+#include "sim/loop.h"
+#include "sim/scenario.h"
 #include "tools/plot.h"
 
 namespace helisim::tools {
@@ -30,6 +32,67 @@ std::vector<plot::Shade> ManoeuvreShades(const sim::Scenario& sc) {
   for (const auto& m : sc.manoeuvres)
     shades.push_back({m.start, m.start + m.Length(), shades.empty() ? "manoeuvre" : ""});
   return shades;
+}
+
+// The mission: the plan view of the path against the reference and its waypoints, the speed and
+// the altitude against their references (runs whose reference moves: the log has ref_* columns).
+void WriteMissionPlot(const sim::Scenario& sc, const sim::MemoryLog& log, const std::string& dir,
+                      const std::string& tag, const std::vector<plot::Shade>& shades, std::vector<std::string>* paths) {
+  if (!log.Has(logcol::kRefPosX)) return;
+  const sim::ReferenceTrajectory ref = sim::PlanReference(sc, 0.0);  // horizontal positions only
+  plot::Figure f;
+  f.title = "Mission: path, speed and altitude against the reference" + tag;
+  f.panel_height = 520;
+  plot::Panel plan;
+  plan.title = "plan view";
+  plan.xlabel = "east (m)";
+  plan.ylabel = "north (m)";
+  plot::Series path;
+  path.label = "flown (truth)";
+  path.x = log.Column(logcol::kPosY);
+  path.y = log.Column(logcol::kPosX);
+  plot::Series rp;
+  rp.label = "reference";
+  rp.x = log.Column(logcol::kRefPosY);
+  rp.y = log.Column(logcol::kRefPosX);
+  rp.dashed = true;
+  plot::Series wp;
+  wp.label = "waypoints";
+  wp.style = plot::Style::kMarkers;
+  wp.x.push_back(sc.initial.east);
+  wp.y.push_back(sc.initial.north);
+  for (const Eigen::Vector3d& w : ref.waypoints()) {
+    wp.x.push_back(w.y());
+    wp.y.push_back(w.x());
+  }
+  plan.series = {path, rp, wp};
+  plot::Panel sp;
+  sp.title = "horizontal speed over ground";
+  sp.xlabel = "t (s)";
+  sp.ylabel = "speed (m/s)";
+  plot::Series v = Line(log, logcol::kVelX, "flown (truth)");
+  plot::Series vr = Line(log, logcol::kRefVelX, "reference");
+  const auto &vy = log.Column(logcol::kVelY), &rvy = log.Column(logcol::kRefVelY);
+  for (size_t i = 0; i < v.y.size(); ++i) {
+    v.y[i] = std::hypot(v.y[i], vy[i]);
+    vr.y[i] = std::hypot(vr.y[i], rvy[i]);
+  }
+  vr.dashed = true;
+  sp.series = {v, vr};
+  sp.hlines.push_back({sc.fdi.monitor.envelope.max_horizontal_speed, "FDI envelope limit", 3});
+  sp.shades = shades;
+  plot::Panel alt;
+  alt.title = "altitude";
+  alt.xlabel = "t (s)";
+  alt.ylabel = "-pos_z (m)";
+  plot::Series a = Line(log, logcol::kPosZ, "flown (truth)", -1.0);
+  plot::Series ar = Line(log, logcol::kRefPosZ, "reference", -1.0);
+  ar.dashed = true;
+  alt.series = {a, ar};
+  alt.shades = shades;
+  f.panels = {plan, sp, alt};
+  paths->push_back(dir + "/mission.png");
+  plot::SavePng(f, paths->back());
 }
 
 }  // namespace
@@ -224,6 +287,7 @@ std::vector<std::string> WriteRunPlots(const sim::Scenario& sc, const sim::Memor
     paths.push_back(dir + "/navigation.png");
     plot::SavePng(f, paths.back());
   }
+  WriteMissionPlot(sc, log, dir, tag, shades, &paths);
   return paths;
 }
 
