@@ -5,6 +5,7 @@
 #   kalman.yaml          the correctly tuned Kalman baseline (helisim baseline), when that command exists
 #   kalman_error20.yaml  the same with every model and noise parameter 20% off (helisim baseline --error 0.2)
 #   gyro_full.yaml       one OKID model on the three gyros: the virtual sensors of reconfiguration
+#   okid_envelope.yaml   the OKID bank identified on the forward-backward and up-down flights
 #   <bank>.thresholds.yaml  thresholds at 1 false alarm per hour (helisim calibrate, monitor.yaml)
 # Identification: the default scenario (eight 3211s in moderate turbulence), seeds 1 and 2.
 # Calibration: the default scenario, seeds 11-30 (1.1 h; never the identification seeds).
@@ -37,3 +38,17 @@ fi
 for b in $banks; do
   "$H" calibrate $D/$b.yaml $CAL --config $D/monitor.yaml --false-alarm-rate 1 --out $D/$b.thresholds.yaml
 done
+# The envelope bank (issue 13): the same OKID bank identified on the seed paper's other flights, the
+# forward-backward flight at 8 m/s and the up-down flight at 1.5 m/s (scenarios/paper/, seeds 1 and
+# 2), thresholds from seeds 11-18 of both (0.37 h; docs/fdi.md "Across the envelope").
+ECAL=""
+for f in forward_backward up_down; do
+  for s in 1 2 11 12 13 14 15 16 17 18; do
+    "$H" run scenarios/paper/$f.yaml --out "$W/$f$s" --seed "$s" --no-plots --force >/dev/null
+    [ "$s" -ge 11 ] && ECAL="$ECAL $W/$f$s/log.csv"
+  done
+done
+EID="$W/forward_backward1/log.csv $W/forward_backward2/log.csv $W/up_down1/log.csv $W/up_down2/log.csv"
+"$H" identify $EID --inputs $IN --outputs $OUTS --per-output --decimate $DEC --out $D/okid_envelope.yaml
+"$H" calibrate $D/okid_envelope.yaml $ECAL --config $D/monitor.yaml --false-alarm-rate 1 \
+  --out $D/okid_envelope.thresholds.yaml

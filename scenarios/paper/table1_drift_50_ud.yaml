@@ -1,0 +1,27 @@
+# The seed paper's Table 1 (drift of 50% of the maximum sensor value) flown on the up-down flight at 1.5 m/s
+# (scenarios/paper/up_down.yaml) instead of in hover: the 12 channels the paper monitors, the fault
+# starting during the collective 3211 at 7.5 s, in the steady 1.5 m/s climb, two banks compared on the same seeds: the hover-only OKID bank
+# (banks/okid.yaml, identified on hover data) and the envelope bank (banks/okid_envelope.yaml,
+# identified on forward-backward and up-down flights), each with thresholds calibrated on fault-free
+# runs of this flight with seeds of their own.
+#   helisim campaign scenarios/paper/table1_drift_50_ud.yaml --out out/paper/table1_ud --jobs 2
+format_version: 1
+name: paper-table1-ud
+scenario: up_down.yaml
+seed: 121
+duration: 35
+parameters:
+  wind.w20: {dist: uniform, min: 5, max: 15.433}
+  faults[0].start: {dist: uniform, min: 8, max: 10.3}
+faults:
+  channels: [gps_x, gps_y, gps_z, acc_x, acc_y, acc_z, mag_x, mag_y, mag_z, gyro_x, gyro_y, gyro_z]
+  start: 9
+  duration: 15
+  types:
+    - {type: drift, fraction: true, reference_from: ../banks/okid.yaml, magnitudes: [0.5]}
+  runs_per_cell: 10
+fault_free_runs: 20
+calibration: {runs: 20, false_alarms_per_hour: 0.1, margin: 1.2}
+methods:
+  - {name: hover bank, bank: ../banks/okid.yaml, set: {fdi.thresholds: ../banks/okid.thresholds.yaml}}
+  - {name: envelope bank, bank: ../banks/okid_envelope.yaml, set: {fdi.thresholds: ../banks/okid_envelope.thresholds.yaml}}

@@ -1,0 +1,27 @@
+# The seed paper's Table 2 (drift of 10% of the maximum sensor value) flown on the forward-backward flight at 8 m/s
+# (scenarios/paper/forward_backward.yaml) instead of in hover: the 12 channels the paper monitors, the fault
+# starting during the collective 3211 at 11 s, in the 8 m/s cruise, two banks compared on the same seeds: the hover-only OKID bank
+# (banks/okid.yaml, identified on hover data) and the envelope bank (banks/okid_envelope.yaml,
+# identified on forward-backward and up-down flights), each with thresholds calibrated on fault-free
+# runs of this flight with seeds of their own.
+#   helisim campaign scenarios/paper/table2_drift_10_fb.yaml --out out/paper/table2_fb --jobs 2
+format_version: 1
+name: paper-table2-fb
+scenario: forward_backward.yaml
+seed: 112
+duration: 40
+parameters:
+  wind.w20: {dist: uniform, min: 5, max: 15.433}
+  faults[0].start: {dist: uniform, min: 11.5, max: 14}
+faults:
+  channels: [gps_x, gps_y, gps_z, acc_x, acc_y, acc_z, mag_x, mag_y, mag_z, gyro_x, gyro_y, gyro_z]
+  start: 12
+  duration: 15
+  types:
+    - {type: drift, fraction: true, reference_from: ../banks/okid.yaml, magnitudes: [0.1]}
+  runs_per_cell: 10
+fault_free_runs: 20
+calibration: {runs: 20, false_alarms_per_hour: 0.1, margin: 1.2}
+methods:
+  - {name: hover bank, bank: ../banks/okid.yaml, set: {fdi.thresholds: ../banks/okid.thresholds.yaml}}
+  - {name: envelope bank, bank: ../banks/okid_envelope.yaml, set: {fdi.thresholds: ../banks/okid_envelope.thresholds.yaml}}
