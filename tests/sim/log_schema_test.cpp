@@ -66,6 +66,9 @@ TEST(LogSchema, TheDocsColumnTableAgreesWithTheSchema) {
   for (const auto& f : BaseLogFields()) declared.push_back({f.column.name, DocUnit(f.column.unit)});
   // the per-scenario columns, as the table writes them
   declared.push_back({"fault_<channel>", "0/1"});
+  for (const char* c : {logcol::kRefPosX, logcol::kRefPosY, logcol::kRefPosZ}) declared.push_back({c, "m"});
+  for (const char* c : {logcol::kRefVelX, logcol::kRefVelY, logcol::kRefVelZ}) declared.push_back({c, "m/s"});
+  declared.push_back({logcol::kRefYaw, "rad"});
   declared.push_back({"res_<ch>", "-"});
   declared.push_back({"stat_<ch>", "-"});
   declared.push_back({"alarm_<ch>", "0/1/2"});
