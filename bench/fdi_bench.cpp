@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_util.h"
+#include "fdi/kinematic.h"
 #include "fdi/monitor.h"
 
 namespace {
@@ -103,6 +104,82 @@ void BM_Generalized12x18(benchmark::State& state) {
   static const Bank bank = FullModelBank();
   RunStep(state, bank, BankStructure::kGeneralized);
 }
+
+// One kinematic parity residual (fdi/kinematic.h), per sample: Tick at 100 Hz and Update at its
+// clock (arg: 0 position-velocity at 10 Hz, 1 vector rotation at 50 Hz, 2 specific force at 10 Hz),
+// 1 s test and 2 s reference windows, 0.1 s latency.
+void BM_KinematicParity(benchmark::State& state) {
+  const int kind = static_cast<int>(state.range(0));
+  KinematicParams p;
+  p.relation = kind == 0   ? KinematicRelation::kPositionVelocity
+               : kind == 1 ? KinematicRelation::kVectorRotation
+                           : KinematicRelation::kSpecificForce;
+  p.latency_s = 0.1;
+  const int period = kind == 1 ? 2 : 10;
+  KinematicParity parity(p, kDt, period);
+  Gauss g(10);
+  constexpr int kRecord = 1024;
+  const Eigen::MatrixXd X = g.Matrix(11, kRecord);
+  long k = 0;
+  double sum = 0.0;
+  for (auto _ : state) {
+    parity.Tick(X.col(k % kRecord).data());
+    if (k % period == 0) sum += parity.Update();
+    benchmark::DoNotOptimize(sum);
+    ++k;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(KinematicRelationName(p.relation));
+}
+BENCHMARK(BM_KinematicParity)->Arg(0)->Arg(1)->Arg(2);
+
+// The shipped bank's shape with the nine kinematic residuals beside the twelve dedicated ones:
+// inputs y0..y11 stand for the 12 channels (gps x,y,z at 10 Hz would be slower in a real bank; here
+// every model is at 100 Hz), plus the three velocities the parities add.
+void BM_DedicatedBank12Kinematic(benchmark::State& state) {
+  static const Bank bank = DedicatedBank();
+  MonitorConfig cfg;
+  cfg.warmup_s = 0.0;
+  for (int j = 0; j < kOutputs; ++j) {
+    ResidualSpec one;
+    one.channel = "y" + std::to_string(j);
+    cfg.residuals.push_back(one);
+  }
+  auto add = [&](const std::string& name, KinematicRelation rel, int comp, std::vector<std::string> outs,
+                 const std::string& clock) {
+    ResidualSpec s;
+    s.channel = name;
+    s.outputs = std::move(outs);
+    s.kinematic.relation = rel;
+    s.kinematic.component = comp;
+    s.kinematic.latency_s = 0.1;
+    s.clock = clock;
+    cfg.residuals.push_back(s);
+  };
+  for (int c = 0; c < 3; ++c) {
+    add("p" + std::to_string(c) + ".kin", KinematicRelation::kPositionVelocity, 0,
+        {"y" + std::to_string(c), "v" + std::to_string(c)}, "y" + std::to_string(c));
+    add("m" + std::to_string(c) + ".kin", KinematicRelation::kVectorRotation, c, {"y6", "y7", "y8", "y9", "y10", "y11"},
+        "y6");
+    add("f" + std::to_string(c) + ".kin", KinematicRelation::kSpecificForce, c,
+        {"y3", "y4", "y5", "y9", "y10", "y11", "v0", "v1", "v2", "y6", "y7"}, "y0");
+  }
+  FdiMonitor probe(bank, cfg, kDt);
+  for (const auto& c : probe.residual_channels()) cfg.thresholds.push_back({c, 1e9, 1.0, 1.0});
+  FdiMonitor mon(bank, cfg, kDt);
+  Gauss g(9);
+  constexpr int kRecord = 1024;
+  const Eigen::MatrixXd U = g.Matrix(kInputs, kRecord), Y = g.Matrix(kOutputs + 3, kRecord);
+  const EnvelopeSample env{};
+  long k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(mon.Step(U.col(k % kRecord), Y.col(k % kRecord), env));
+    benchmark::DoNotOptimize(mon.persistent_statistic().data());
+    ++k;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DedicatedBank12Kinematic);
 
 BENCHMARK(BM_DedicatedBank12)->Arg(0)->Arg(1)->Arg(2);
 BENCHMARK(BM_Global18)->Arg(0)->Arg(1)->Arg(2);

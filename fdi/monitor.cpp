@@ -8,6 +8,7 @@
 
 #include "common/format.h"
 #include "fdi/detector.h"
+#include "fdi/kinematic.h"
 #include "fdi/okid.h"
 
 namespace helisim::fdi {
@@ -173,6 +174,10 @@ struct Residual {
   bool has_threshold = false;
   double threshold = 0.0;
   int isolated = -1;
+  // kinematic parity: the generator, its inputs' indices into the monitor's outputs, their values
+  std::vector<KinematicParity> kin;  // empty or one
+  std::vector<int> kin_index;
+  std::vector<double> kin_in;
   // envelope / alarm logic
   AlarmLevel level = AlarmLevel::kNone;
   long quiet = 0;
@@ -191,9 +196,16 @@ std::vector<ResidualSpec> ResidualSpecs(const std::vector<std::string>& outputs,
   std::vector<ResidualSpec> specs = config.residuals;
   if (specs.empty()) {
     if (config.structure == BankStructure::kGlobal) {
-      specs.push_back({"global", outputs, {}, 1});
+      ResidualSpec global;
+      global.channel = "global";
+      global.outputs = outputs;
+      specs.push_back(global);
     } else {
-      for (const auto& name : outputs) specs.push_back({name, {}, {}, 1});
+      for (const auto& name : outputs) {
+        ResidualSpec one;
+        one.channel = name;
+        specs.push_back(one);
+      }
     }
   }
   return specs;
@@ -438,6 +450,8 @@ struct FdiMonitor::Impl {
     return status;
   }
   StepStatus Step(const Eigen::VectorXd& u, const Eigen::VectorXd& y, const EnvelopeSample& env);
+  // a kinematic residual: its inputs among the outputs, the clocking observer, the generator
+  void BuildKinematic(const ResidualSpec& spec, Residual* r);
 };
 
 namespace {
@@ -446,6 +460,38 @@ int IndexOf(const std::vector<std::string>& v, const std::string& s) {
   return it == v.end() ? -1 : static_cast<int>(it - v.begin());
 }
 }  // namespace
+
+void FdiMonitor::Impl::BuildKinematic(const ResidualSpec& spec, Residual* r) {
+  const KinematicParams& kp = spec.kinematic;
+  const int n = KinematicInputCount(kp.relation);
+  if (static_cast<int>(spec.outputs.size()) != n)
+    throw MonitorConfigError("monitor: kinematic residual '" + r->channel + "' (" + KinematicRelationName(kp.relation) +
+                             ") takes " + std::to_string(n) + " outputs, got " + std::to_string(spec.outputs.size()));
+  if (!spec.weights.empty())
+    throw MonitorConfigError("monitor: kinematic residual '" + r->channel + "' takes no weights");
+  if (spec.collapse) throw MonitorConfigError("monitor: kinematic residual '" + r->channel + "' cannot be a collapse");
+  if (config.structure != BankStructure::kDedicated)
+    throw MonitorConfigError("monitor: kinematic residuals need the dedicated structure");
+  for (const auto& name : spec.outputs) r->kin_index.push_back(IndexOf(outputs, name));
+  const int clock = IndexOf(outputs, spec.clock);
+  if (clock < 0 || prediction_observer[clock] < 0)
+    throw MonitorConfigError("monitor: kinematic residual '" + r->channel + "': its clock '" + spec.clock +
+                             "' is not an output of the bank");
+  const int ob = prediction_observer[clock];
+  r->observers = {ob};
+  try {
+    r->kin.emplace_back(kp, dt, observers[ob].period);
+  } catch (const InputError& e) {
+    throw MonitorConfigError("monitor: kinematic residual '" + r->channel + "': " + e.what());
+  }
+  r->kin_in.assign(r->kin_index.size(), 0.0);
+  r->isolated = r->kin_index[static_cast<std::size_t>(kp.component + (kp.gyro ? 3 : 0))];
+  r->smoothing = std::max(1, spec.smoothing);
+  r->ring.assign(r->smoothing, 0.0);
+  r->det = ResidualDetector(config.detector, 0.0, 1.0);
+  channels.push_back(r->channel);
+  residuals.push_back(std::move(*r));
+}
 
 void FdiMonitor::Impl::Build(const Bank& bank) {
   const DetectorParams& dp = config.detector;
@@ -482,6 +528,13 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
       outputs.push_back(name);
     }
   }
+  // residual specifications; the outputs only kinematic residuals use come after the bank's
+  const std::vector<ResidualSpec> specs = ResidualSpecs(outputs, config);
+  const int q_bank = static_cast<int>(outputs.size());
+  for (const auto& spec : specs)
+    if (spec.kinematic.relation != KinematicRelation::kNone)
+      for (const auto& name : spec.outputs)
+        if (IndexOf(outputs, name) < 0) outputs.push_back(name);
   const int q = static_cast<int>(outputs.size());
   auto wire = [&](Observer& o, const StateSpaceModel& m) {
     o.period = ModelPeriod(m, dt);
@@ -490,11 +543,11 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
     for (const auto& name : m.inputs) o.input_index.push_back(IndexOf(inputs, name));
     for (const auto& name : m.outputs) o.output_index.push_back(IndexOf(outputs, name));
   };
-  prediction_observer.assign(q, 0);
+  prediction_observer.assign(q, -1);  // -1: an output no model produces (kinematic residuals only)
   prediction_output.assign(q, 0);
   if (st == BankStructure::kGeneralized) {
     observers = MakeGeneralizedObservers(bank.models[0]);
-    for (int j = 0; j < q; ++j) {
+    for (int j = 0; j < q_bank; ++j) {
       wire(observers[j], bank.models[0]);
       prediction_observer[j] = j;  // the virtual sensor: observer j never saw output j
       prediction_output[j] = j;
@@ -520,8 +573,6 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
     return st == BankStructure::kDedicated ? bank.models[ob] : bank.models[0];
   };
 
-  // residual specifications
-  const std::vector<ResidualSpec> specs = ResidualSpecs(outputs, config);
   if (st == BankStructure::kGlobal && specs.size() != 1)
     throw MonitorConfigError("monitor: the global structure has exactly one residual, got " +
                              std::to_string(specs.size()));
@@ -533,6 +584,10 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
       throw MonitorConfigError("monitor: residual channel '" + r.channel + "' appears twice");
     if (spec.smoothing < 1) throw MonitorConfigError("monitor: residual '" + r.channel + "': smoothing must be >= 1");
     const int ch_out = IndexOf(outputs, r.channel);
+    if (spec.kinematic.relation != KinematicRelation::kNone) {
+      BuildKinematic(spec, &r);
+      continue;
+    }
     std::vector<std::string> outs = spec.outputs;
     int observer_of_residual = -1;
     if (st == BankStructure::kGeneralized) {
@@ -564,6 +619,9 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
     for (std::size_t i = 0; i < outs.size(); ++i) {
       const int o = IndexOf(outputs, outs[i]);
       if (o < 0) throw MonitorConfigError("monitor: residual '" + r.channel + "': unknown output '" + outs[i] + "'");
+      if (prediction_observer[o] < 0)
+        throw MonitorConfigError("monitor: residual '" + r.channel + "': no model of the bank produces '" + outs[i] +
+                                 "'");
       for (const auto& t : r.terms)
         if (t.output == o)
           throw MonitorConfigError("monitor: residual '" + r.channel + "' lists output '" + outs[i] + "' twice");
@@ -654,7 +712,9 @@ void FdiMonitor::Impl::Build(const Bank& bank) {
   statistic = Eigen::VectorXd::Constant(nr, kNaN);
   persistent = Eigen::VectorXd::Constant(nr, kNaN);
   prediction = Eigen::VectorXd::Zero(q);
-  for (int o = 0; o < q; ++o) prediction(o) = observers[prediction_observer[o]].pred_raw(prediction_output[o]);
+  for (int o = 0; o < q; ++o)
+    prediction(o) =
+        prediction_observer[o] < 0 ? kNaN : observers[prediction_observer[o]].pred_raw(prediction_output[o]);
   alarm.assign(residuals.size(), AlarmLevel::kNone);
   isolated.resize(residuals.size());
   for (std::size_t i = 0; i < residuals.size(); ++i) isolated[i] = residuals[i].isolated;
@@ -692,7 +752,13 @@ StepStatus FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorX
     if (stepped[o]) observers[o].Step(u, y);
   }
   for (Eigen::Index o = 0; o < prediction.size(); ++o)
-    prediction(o) = observers[prediction_observer[o]].pred_raw(prediction_output[o]);
+    if (prediction_observer[o] >= 0) prediction(o) = observers[prediction_observer[o]].pred_raw(prediction_output[o]);
+  // kinematic parities integrate at every sample
+  for (Residual& r : residuals) {
+    if (r.kin.empty()) continue;
+    for (std::size_t j = 0; j < r.kin_index.size(); ++j) r.kin_in[j] = y(r.kin_index[j]);
+    r.kin[0].Tick(r.kin_in.data());
+  }
 
   // 2-3. residuals and detectors (at the samples where one of their observers stepped)
   const bool warm = k < warmup_samples;
@@ -702,7 +768,15 @@ StepStatus FdiMonitor::Impl::Step(const Eigen::VectorXd& u, const Eigen::VectorX
     for (int ob : r.observers) update = update || stepped[ob];
     if (!update) continue;
     double R = 0.0;
-    if (r.chi2) {
+    if (!r.kin.empty()) {
+      R = r.kin[0].Update();
+      if (!std::isfinite(R)) {  // windows not yet full
+        residual(i) = kNaN;
+        statistic(i) = kNaN;
+        persistent(i) = kNaN;
+        continue;
+      }
+    } else if (r.chi2) {
       for (std::size_t t = 0; t < r.terms.size(); ++t)
         r.e(t) = observers[r.terms[t].observer].err_raw(r.terms[t].model_output) * r.inv_scale(t);
       r.S_inv_e.noalias() = r.S_inv * r.e;

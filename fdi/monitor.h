@@ -77,6 +77,7 @@
 #include <Eigen/Dense>
 
 #include "fdi/errors.h"
+#include "fdi/kinematic_params.h"
 #include "fdi/model.h"
 
 namespace helisim::fdi {
@@ -137,6 +138,14 @@ struct ResidualSpec {
   /// updates, i.e. at the rate of its fastest observer: give it outputs of one rate (a slower
   /// output held between its samples would add zeros).
   CollapseSignal collapse_of = CollapseSignal::kIncrement;
+  /// A kinematic parity residual (fdi/kinematic.h) when kinematic.relation is not kNone: R_k is
+  /// KinematicParity's D^2 of the relation's inputs, `outputs` in the relation's order (sensor
+  /// channels; those no model of the bank produces are added to the monitor's outputs, after the
+  /// bank's, in first-seen order), no weights. It advances at the steps of the observer of `clock`
+  /// (an output of the bank: its sensor's rate) and isolates outputs[kinematic.component]
+  /// (outputs[3 + component] with kinematic.gyro). Name it "<channel>.kin".
+  KinematicParams kinematic;
+  std::string clock;
 };
 
 /// Threshold of one residual's detector, and the standardization CUSUM and GLR use.
@@ -300,7 +309,8 @@ class FdiMonitor {
 
   /// Inputs Step() takes, in this order (the union of the models' inputs, first-seen order).
   const std::vector<std::string>& input_names() const;
-  /// Outputs (sensor channels) Step() takes, in this order.
+  /// Outputs (sensor channels) Step() takes, in this order: the bank's, then those only kinematic
+  /// residuals use (their prediction() is NaN).
   const std::vector<std::string>& output_names() const;
   /// Residual channels, in the order of residual(), statistic(), alarm().
   const std::vector<std::string>& residual_channels() const;

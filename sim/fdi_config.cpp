@@ -38,6 +38,87 @@ std::string DetectorText(const fdi::DetectorParams& d) {
          common::FormatDouble(d.cusum_drift) + ", glr_window " + std::to_string(d.glr_window) + ")";
 }
 
+// kinematic: adds to the residuals "<channel>.kin" (fdi/kinematic.h) for each listed channel: the GPS
+// position against the GPS velocity, the magnetometer against the gyros (dm/dt = -w x m; gyro_z
+// from the same relation as a ramp), the accelerometers against the gyros and the GPS velocity
+// (heading from the magnetometer). Without other residuals the bank's default ones come first.
+// window, reference and trend: a number (s) for every group, or a map {gps, acc, mag, gyro} of
+// numbers (defaults: window 0.1, 2, 1, 2 s; reference 0.1, 4, 2, 2 s; trend 0, 10, 0, 0 s);
+// gyro_bias_tau 12 s (the parities that use the gyros report from then on).
+void ReadKinematic(common::YamlMap k, const fdi::Bank& bank, fdi::MonitorConfig* c) {
+  const char* groups[] = {"gps", "acc", "mag", "gyro"};
+  // GPS: one update each (the velocity's integrated noise grows with the window faster than
+  // averaging takes off the position's); IMU and magnetometer: longer, to average their noise
+  const double def_window[] = {0.1, 2.0, 1.0, 2.0}, def_reference[] = {0.1, 4.0, 2.0, 2.0};
+  const double def_trend[] = {0.0, 10.0, 0.0, 0.0};
+  double window[4], reference[4], trend[4];
+  auto per_group = [&](const char* key, const double* def, double* out) {
+    for (int g = 0; g < 4; ++g) out[g] = def[g];
+    if (!k.Has(key)) return;
+    const double lo = def == def_trend ? 0.0 : 1e-3;
+    if (k.IsScalar(key)) {
+      const double v = k.Number(key, def[0], lo, 1e4, "s");
+      for (int g = 0; g < 4; ++g) out[g] = v;
+    } else {
+      common::YamlMap w = k.Map(key);
+      for (int g = 0; g < 4; ++g) out[g] = w.Number(groups[g], def[g], lo, 1e4, "s");
+      w.Finish();
+    }
+  };
+  per_group("window", def_window, window);
+  per_group("reference", def_reference, reference);
+  per_group("trend", def_trend, trend);
+  fdi::KinematicParams p;
+  p.gyro_bias_tau_s = k.Number("gyro_bias_tau", 12.0, 1e-3, 1e6, "s");
+  p.latency_s = k.Number("latency", p.latency_s, 0.0, 10.0, "s");
+  p.declination = k.Number("declination", p.declination, -M_PI, M_PI, "rad");
+  p.step_ratio = k.Number("step_ratio", p.step_ratio, 1.0, 1e3);
+  p.ramp_ratio = k.Number("ramp_ratio", p.ramp_ratio, 1.0, 1e3);
+  const std::vector<std::string> channels = k.StringList("channels");
+  if (c->residuals.empty())
+    for (const auto& model : bank.models)
+      for (const auto& o : model.outputs) {
+        fdi::ResidualSpec one;
+        one.channel = o;
+        c->residuals.push_back(one);
+      }
+  for (const auto& ch : channels) {
+    fdi::ResidualSpec spec;
+    spec.channel = ch + ".kin";
+    spec.kinematic = p;
+    const char axis = ch.empty() ? '?' : ch.back();
+    const int comp = axis == 'x' ? 0 : axis == 'y' ? 1 : axis == 'z' ? 2 : -1;
+    const std::string group = ch.size() > 2 ? ch.substr(0, ch.size() - 2) : ch;
+    const bool known = comp >= 0 && (group == "gps" || group == "mag" || group == "acc" || ch == "gyro_z");
+    if (!known) k.Fail("channels", "'" + ch + "' has no kinematic residual (gps_x..z, acc_x..z, mag_x..z, gyro_z)");
+    const int g = group == "gps" ? 0 : group == "acc" ? 1 : group == "mag" ? 2 : 3;
+    spec.kinematic.window_s = window[g];
+    spec.kinematic.reference_s = reference[g];
+    spec.kinematic.trend_s = trend[g];
+    if (group == "gps") {
+      spec.kinematic.relation = fdi::KinematicRelation::kPositionVelocity;
+      spec.outputs = {ch, std::string("gps_v") + axis};
+      spec.clock = ch;
+    } else if (group == "mag" || group == "gyro") {
+      spec.kinematic.relation = fdi::KinematicRelation::kVectorRotation;
+      spec.kinematic.component = comp;
+      spec.kinematic.gyro = group == "gyro";
+      spec.outputs = {"mag_x", "mag_y", "mag_z", "gyro_x", "gyro_y", "gyro_z"};
+      spec.clock = "mag_x";  // at the magnetometer's rate
+    } else {
+      spec.kinematic.relation = fdi::KinematicRelation::kSpecificForce;
+      spec.kinematic.component = comp;
+      spec.outputs = {"acc_x",  "acc_y",  "acc_z",  "gyro_x", "gyro_y", "gyro_z",
+                      "gps_vx", "gps_vy", "gps_vz", "mag_x",  "mag_y"};
+      spec.clock = "gps_x";  // at the velocity's rate
+    }
+    for (const auto& r : c->residuals)
+      if (r.channel == spec.channel) k.Fail("channels", "'" + ch + "' is listed twice");
+    c->residuals.push_back(spec);
+  }
+  k.Finish();
+}
+
 }  // namespace
 
 fdi::Bank CachedModelOrBankFile(const std::string& path) {
@@ -153,6 +234,7 @@ void ReadFdiSection(common::YamlMap m, double sample_dt, FdiSection* out, const 
     r.Finish();
     c.residuals.push_back(spec);
   }
+  if (m.Has("kinematic")) ReadKinematic(m.Map("kinematic"), f.bank, &c);
   {
     common::YamlMap e = m.Map("envelope");
     c.envelope.enabled = e.Bool("enabled", true);

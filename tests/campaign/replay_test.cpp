@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "common/format.h"
+#include "fdi/io/threshold_io.h"
 #include "logs/log_table.h"
 #include "sim/log.h"
 #include "sim/run.h"
@@ -68,6 +69,65 @@ TEST(Replay, OfflineInjectionEqualsTheLoopToTheTick) {
     if (e.kind.rfind("fdi_", 0) == 0)
       b.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
   EXPECT_EQ(a, b);
+  std::filesystem::remove(csv);
+}
+
+// The same with the kinematic parity residuals (fdi.kinematic): their extra outputs (the GPS
+// velocity) come from the log's columns, and offline equals the loop to the tick.
+TEST(Replay, KinematicResidualsOfflineEqualTheLoopToTheTick) {
+  const std::string kin =
+      "  kinematic: {channels: [gps_z, acc_z, mag_x, gyro_z], latency: 0.1, declination: -0.0122, window: {mag: 2}}\n";
+  const std::string faults =
+      "  - {channel: gps_z, type: drift, start: 45, duration: 5, offset: 0.1}\n"
+      "  - {channel: mag_x, type: drift, start: 42, duration: 6, offset: 0.5}\n"
+      "  - {channel: gyro_z, type: drift, start: 52, duration: 5, offset: 0.05}\n";
+  auto load = [&](const std::string& f, const std::string& name) {
+    std::string text = ScenarioText(f, 23, kin);
+    const std::string thr = "  thresholds: " + sim::test_util::kSrc + "/scenarios/banks/okid.thresholds.yaml\n";
+    text.erase(text.find(thr), thr.size());
+    Scenario s = Load(text, name);
+    s.fdi.monitor.thresholds =
+        fdi::ReadThresholdFile(sim::test_util::kSrc + "/scenarios/banks/okid.thresholds.yaml").thresholds;
+    for (const auto& [ch, th] : std::vector<std::pair<std::string, double>>{
+             {"gps_z.kin", 0.04 * 0.04}, {"acc_z.kin", 0.15 * 0.15}, {"mag_x.kin", 9.0}, {"gyro_z.kin", 36.0}})
+      s.fdi.monitor.thresholds.push_back({ch, th, 0.0, 1.0});
+    return s;
+  };
+  const Scenario with = load(faults, "offline_kin_with");
+  const RunResult loop = sim::Run(with, RunOptions{});
+  ASSERT_EQ(loop.status, RunStatus::kCompleted);
+  const Scenario clean = load("", "offline_kin_clean");
+  const std::string csv = TempPath("offline_kin_clean.csv");
+  {
+    CsvLogWriter w(csv);
+    RunOptions o;
+    o.log = &w;
+    ASSERT_EQ(sim::Run(clean, o).status, RunStatus::kCompleted);
+  }
+  const logs::LogTable table = logs::LogTable::ReadCsv(csv);
+  LogFdiOptions lo;
+  lo.inject = with.faults;
+  lo.seed = with.seed;
+  const LogFdiResult off = RunFdiOnLog(table, with.fdi.bank, with.fdi.monitor, lo);
+  ASSERT_EQ(off.faults.size(), loop.faults.size());
+  int by_kin = 0;
+  for (size_t i = 0; i < off.faults.size(); ++i) {
+    SCOPED_TRACE(loop.faults[i].channel);
+    EXPECT_EQ(off.faults[i].detected, loop.faults[i].detected);
+    EXPECT_EQ(off.faults[i].detected_by, loop.faults[i].detected_by);
+    EXPECT_EQ(off.faults[i].detection_time_s, loop.faults[i].detection_time_s);
+  }
+  std::vector<std::string> a, b;
+  for (const auto& e : loop.events)
+    if (e.kind.rfind("fdi_", 0) == 0) {
+      a.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
+      by_kin += e.kind == "fdi_alarm" && e.channel.find(".kin") != std::string::npos;
+    }
+  for (const auto& e : off.events)
+    if (e.kind.rfind("fdi_", 0) == 0)
+      b.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
+  EXPECT_EQ(a, b);
+  EXPECT_GE(by_kin, 2) << "the comparison must involve kinematic detections";
   std::filesystem::remove(csv);
 }
 

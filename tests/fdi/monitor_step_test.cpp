@@ -16,6 +16,17 @@
 namespace helisim::fdi {
 namespace {
 
+// A residual spec by its first four fields (the others at their defaults).
+inline ResidualSpec Spec(std::string channel, std::vector<std::string> outputs = {}, std::vector<double> weights = {},
+                         int smoothing = 1) {
+  ResidualSpec s;
+  s.channel = std::move(channel);
+  s.outputs = std::move(outputs);
+  s.weights = std::move(weights);
+  s.smoothing = smoothing;
+  return s;
+}
+
 constexpr double kDt = 0.01;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -209,9 +220,9 @@ TEST(FdiMonitorStep, ARejectedSampleLeavesTheMonitorAsIfItNeverCame) {
     cfg.detector.glr_window = 20;
     cfg.warmup_s = 0.2;
     cfg.clear_s = 0.3;
-    ResidualSpec flat{"y0.flat", {"y0"}, {}, 10};
+    ResidualSpec flat = Spec("y0.flat", {"y0"}, {}, 10);
     flat.collapse = true;
-    cfg.residuals = {{"y0", {}, {}, 1}, {"y1", {}, {}, 4}, flat};
+    cfg.residuals = {Spec("y0", {}, {}, 1), Spec("y1", {}, {}, 4), flat};
     const double h = type == DetectorType::kThreshold ? 30.0 : 40.0;
     cfg.thresholds = {{"y0", h, 1.0, 1.4}, {"y1", h, 1.0, 1.4}, {"y0.flat", 1e6, 1.0, 1.0}};
     FdiMonitor clean(bank, cfg, kDt), bumpy(bank, cfg, kDt);
@@ -288,7 +299,7 @@ TEST(FdiMonitorEvents, NumbersAndTextOfEachKind) {
   MonitorConfig cfg;
   cfg.warmup_s = 0.0;
   cfg.clear_s = 0.02;  // two quiet samples
-  cfg.residuals = {{"y0", {}, {1.0}, 1}, {"y1", {}, {1.0}, 1}};
+  cfg.residuals = {Spec("y0", {}, {1.0}, 1), Spec("y1", {}, {1.0}, 1)};
   cfg.thresholds = {{"y0", 5.0, 0.0, 1.0}, {"y1", 5.0, 0.0, 1.0}};
   FdiMonitor mon(ZeroDedicated(), cfg, kDt);
   EnvelopeSample out;  // outside: horizontal speed and roll
@@ -385,7 +396,7 @@ TEST(FdiMonitorEvents, NumberFormattingMatchesTheOldFormatter) {
   // "%.4g" against ostream precision 4 on awkward values
   MonitorConfig cfg;
   cfg.warmup_s = 0.0;
-  cfg.residuals = {{"y0", {}, {1.0}, 1}, {"y1", {}, {1.0}, 1}};
+  cfg.residuals = {Spec("y0", {}, {1.0}, 1), Spec("y1", {}, {1.0}, 1)};
   for (double h : {1e-7, 0.1, 1.0 / 3.0, 2.0, 99999.5, 123456789.0, 5e300}) {
     cfg.thresholds = {{"y0", h, 0.0, 1.0}, {"y1", h, 0.0, 1.0}};
     FdiMonitor mon(ZeroDedicated(), cfg, kDt);
@@ -403,7 +414,7 @@ TEST(FdiMonitorEvents, CusumAndGlrNameTheirDetector) {
     cfg.warmup_s = 0.0;
     cfg.detector.type = type;
     cfg.detector.cusum_drift = 0.0;
-    cfg.residuals = {{"y0", {}, {1.0}, 1}, {"y1", {}, {1.0}, 1}};
+    cfg.residuals = {Spec("y0", {}, {1.0}, 1), Spec("y1", {}, {1.0}, 1)};
     cfg.thresholds = {{"y0", 3.0, 0.0, 2.0}, {"y1", 3.0, 0.0, 2.0}};
     FdiMonitor mon(ZeroDedicated(), cfg, kDt);
     ASSERT_EQ(mon.Step(Eigen::VectorXd::Zero(1), (Eigen::VectorXd(2) << 3.0, 0.0).finished(), {}), StepStatus::kOk);
@@ -453,7 +464,7 @@ TEST(FdiMonitorEvents, RingKeepsTheNewestAndCountsTheDropped) {
   cfg.warmup_s = 0.0;
   cfg.clear_s = 0.0;       // clears at the first quiet sample
   cfg.event_capacity = 1;  // raised to 3: two residuals and the envelope
-  cfg.residuals = {{"y0", {}, {1.0}, 1}, {"y1", {}, {1.0}, 1}};
+  cfg.residuals = {Spec("y0", {}, {1.0}, 1), Spec("y1", {}, {1.0}, 1)};
   cfg.thresholds = {{"y0", 5.0, 0.0, 1.0}, {"y1", 5.0, 0.0, 1.0}};
   FdiMonitor mon(ZeroDedicated(), cfg, kDt);
   EnvelopeSample out;

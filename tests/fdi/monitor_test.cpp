@@ -15,6 +15,17 @@
 namespace helisim::fdi {
 namespace {
 
+// A residual spec by its first four fields (the others at their defaults).
+inline ResidualSpec Spec(std::string channel, std::vector<std::string> outputs = {}, std::vector<double> weights = {},
+                         int smoothing = 1) {
+  ResidualSpec s;
+  s.channel = std::move(channel);
+  s.outputs = std::move(outputs);
+  s.weights = std::move(weights);
+  s.smoothing = smoothing;
+  return s;
+}
+
 constexpr double kDt = 0.01;
 
 // A first-order single-input model x+ = a x + b u + k (y - x), y^ = x (scales 1, offsets 0).
@@ -142,7 +153,7 @@ TEST(FdiMonitor, ResidualIsWeightedSquaredErrorWithDefaultWeights) {
   sys.Simulate(
       400, 12, [](int, long) { return 0.0; }, u, y);
   MonitorConfig cfg;
-  cfg.residuals = {{"y0", {}, {}, 1}, {"both", {"y0", "y1"}, {2.0, 3.0}, 1}, {"smooth", {"y1"}, {}, 5}};
+  cfg.residuals = {Spec("y0", {}, {}, 1), Spec("both", {"y0", "y1"}, {2.0, 3.0}, 1), Spec("smooth", {"y1"}, {}, 5)};
   FdiMonitor mon(sys.bank(), cfg, kDt);
   // open-loop predictions, exact: x+ = a x + b u
   double x[2] = {0.0, 0.0};
@@ -436,7 +447,7 @@ TEST(FdiMonitor, GeneralizedNeverDeclaresAResidualThatHasNotStarted) {
                                                        : 0.0; }, u, y);
   MonitorConfig cfg;
   cfg.structure = BankStructure::kGeneralized;
-  cfg.residuals = {{"a", {}, {}, 1000}, {"b", {}, {}, 1}, {"c", {}, {}, 1}};
+  cfg.residuals = {Spec("a", {}, {}, 1000), Spec("b", {}, {}, 1), Spec("c", {}, {}, 1)};
   cfg.thresholds = Thresholds({"a", "b", "c"}, 60.0);
   FdiMonitor mon(bank, cfg, kDt);
   const Trace t = RunMonitor(mon, u, y);
@@ -598,9 +609,9 @@ TEST(FdiMonitor, SmoothedResidualStartsItsDetectorWithAFullWindow) {
   const int W = 20;
   MonitorConfig cfg;
   cfg.warmup_s = 0.0;
-  ResidualSpec flat{"y0.flat", {"y0"}, {}, W};
+  ResidualSpec flat = Spec("y0.flat", {"y0"}, {}, W);
   flat.collapse = true;
-  cfg.residuals = {{"y0", {}, {}, 1}, {"y1", {}, {}, W}, flat};
+  cfg.residuals = {Spec("y0", {}, {}, 1), Spec("y1", {}, {}, W), flat};
   FdiMonitor mon(sys.bank(), cfg, kDt);
   const Trace t = RunMonitor(mon, u, y);
   EXPECT_TRUE(std::isfinite(t.persistent(0, 0))) << "no smoothing: from the first sample";
@@ -614,9 +625,9 @@ TEST(FdiMonitor, SmoothedResidualStartsItsDetectorWithAFullWindow) {
 TEST(FdiMonitor, CollapseThresholdsHoldOnlyForTheirSignal) {
   const TwoChannel sys;
   MonitorConfig c;
-  ResidualSpec flat{"y0.flat", {"y0"}, {}, 10};
+  ResidualSpec flat = Spec("y0.flat", {"y0"}, {}, 10);
   flat.collapse = true;
-  c.residuals = {{"y0", {}, {}, 1}, flat};
+  c.residuals = {Spec("y0", {}, {}, 1), flat};
   c.thresholds = Thresholds({"y0", "y0.flat"}, 5.0);
   c.thresholds[1].collapse_of = CollapseSignal::kIncrement;
   EXPECT_NO_THROW(FdiMonitor(sys.bank(), c, kDt));
@@ -642,7 +653,7 @@ TEST(FdiMonitor, ConfigurationErrors) {
   const Bank bank = sys.bank();
   auto build = [&](MonitorConfig c) { FdiMonitor mon(bank, c, kDt); };
   MonitorConfig c;
-  c.residuals = {{"y0", {"nope"}, {}, 1}};
+  c.residuals = {Spec("y0", {"nope"}, {}, 1)};
   EXPECT_THROW(build(c), MonitorConfigError);
   c = {};
   c.thresholds = Thresholds({"y0"}, 5.0);  // y1 missing
@@ -653,7 +664,7 @@ TEST(FdiMonitor, ConfigurationErrors) {
   c.detector.persistence = 0;
   EXPECT_THROW(build(c), MonitorConfigError);
   c = {};
-  c.residuals = {{"y0", {"y0", "y1"}, {1.0}, 1}};
+  c.residuals = {Spec("y0", {"y0", "y1"}, {1.0}, 1)};
   EXPECT_THROW(build(c), MonitorConfigError);
   c = {};
   c.structure = BankStructure::kGlobal;  // needs one model

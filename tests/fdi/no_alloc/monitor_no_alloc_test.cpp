@@ -21,6 +21,17 @@ void* __libc_realloc(void* p, size_t size);
 void* __libc_memalign(size_t alignment, size_t size);
 }
 namespace {
+
+// A residual spec by its first four fields (the others at their defaults).
+inline ResidualSpec Spec(std::string channel, std::vector<std::string> outputs = {}, std::vector<double> weights = {},
+                         int smoothing = 1) {
+  ResidualSpec s;
+  s.channel = std::move(channel);
+  s.outputs = std::move(outputs);
+  s.weights = std::move(weights);
+  s.smoothing = smoothing;
+  return s;
+}
 bool g_counting = false;
 long g_allocations = 0;
 }  // namespace
@@ -128,12 +139,14 @@ TEST(FdiMonitorNoAlloc, StepAllocatesNothingOnAnyPath) {
   struct Case {
     BankStructure structure;
     DetectorType detector;
+    bool kinematic = false;  // with kinematic parity residuals (fdi/kinematic.h) and their own outputs
   };
   const Case cases[] = {{BankStructure::kDedicated, DetectorType::kThreshold},
                         {BankStructure::kDedicated, DetectorType::kCusum},
                         {BankStructure::kDedicated, DetectorType::kGlr},
                         {BankStructure::kGlobal, DetectorType::kThreshold},
-                        {BankStructure::kGeneralized, DetectorType::kThreshold}};
+                        {BankStructure::kGeneralized, DetectorType::kThreshold},
+                        {BankStructure::kDedicated, DetectorType::kThreshold, true}};
   const std::vector<std::string> outs = {"y0", "y1", "y2"};
   for (const Case& c : cases) {
     Bank bank;
@@ -147,16 +160,29 @@ TEST(FdiMonitorNoAlloc, StepAllocatesNothingOnAnyPath) {
     cfg.event_capacity = 2;  // raised to 4 for three residuals; filled, since events are taken late
     if (c.structure == BankStructure::kDedicated) {
       for (const auto& o : outs) bank.models.push_back(Model({o}, 2, 0.5));
-      ResidualSpec flat{"y0.flat", {"y0"}, {}, 5};
+      ResidualSpec flat = Spec("y0.flat", {"y0"}, {}, 5);
       flat.collapse = true;
-      cfg.residuals = {{"y0", {}, {}, 1}, {"y1", {}, {}, 3}, {"y2", {}, {}, 1}, flat};
+      cfg.residuals = {Spec("y0", {}, {}, 1), Spec("y1", {}, {}, 3), Spec("y2", {}, {}, 1), flat};
+      if (c.kinematic) {
+        ResidualSpec pv = Spec("y0.kin", {"y0", "v0"}, {}, 1);
+        pv.kinematic.relation = KinematicRelation::kPositionVelocity;
+        pv.kinematic.window_s = pv.kinematic.reference_s = 0.05;
+        pv.clock = "y0";
+        ResidualSpec rot = Spec("y1.kin", {"y0", "y1", "y2", "w0", "w1", "w2"}, {}, 2);
+        rot.kinematic.relation = KinematicRelation::kVectorRotation;
+        rot.kinematic.component = 1;
+        rot.kinematic.window_s = rot.kinematic.reference_s = 0.05;
+        rot.clock = "y1";
+        cfg.residuals.push_back(pv);
+        cfg.residuals.push_back(rot);
+      }
     } else {
       bank.models.push_back(Model(outs, 3, 0.5));
     }
     FdiMonitor probe(bank, cfg, kDt);
     for (const auto& ch : probe.residual_channels()) cfg.thresholds.push_back({ch, 20.0, 1.0, 2.0});
     FdiMonitor mon(bank, cfg, kDt);
-    Eigen::VectorXd u(2), y(3), bad_u(2), short_y(2);
+    Eigen::VectorXd u(2), y(static_cast<Eigen::Index>(mon.output_names().size())), bad_u(2), short_y(2);
     EnvelopeSample env, bad_env;
     bad_env.vertical_speed = std::numeric_limits<double>::quiet_NaN();
     short_y.setZero();
