@@ -405,6 +405,8 @@ Campaign LoadCampaign(const std::string& path) {
     c.outputs.table5 = o.Bool("table5", c.methods.size() > 1);
     c.outputs.residuals = o.Bool("residuals", false);
     c.outputs.histogram_bins = static_cast<int>(o.Integer("histogram_bins", 20, 1, 1000));
+    // read only when given: the resolved text of a campaign without it stays as it was
+    if (o.Has("false_alarm_bound")) c.outputs.false_alarm_bound = o.Number("false_alarm_bound", 0.3, 1e-9, 1e9, "1/h");
     o.Finish();
   }
   top.Finish();

@@ -128,6 +128,11 @@ struct CampaignOutputs {
   bool table5 = false;
   bool residuals = false;
   int histogram_bins = 20;
+  /// false_alarm_bound (1/h, optional): tables.md then says per channel, on the fault-free runs,
+  /// whether the measured false-alarm rate is at or below the calibration target and the 95 %
+  /// upper bound (Poisson, Garwood) at or below this bound, and how many fault-free hours would make
+  /// the bound hold at the measured rate when it does not.
+  std::optional<double> false_alarm_bound;
 };
 
 struct Campaign {

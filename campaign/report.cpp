@@ -100,6 +100,20 @@ double FalseAlarmAggregate::rate_hi() const {
   return ChiSquareQuantile(0.975, 2.0 * static_cast<double>(alarms) + 2.0) / (2.0 * hours);
 }
 
+double FalseAlarmAggregate::hours_for_bound(double bound) const {
+  const double r = rate();
+  if (!(r < bound)) return std::numeric_limits<double>::infinity();
+  auto upper = [&](double t) { return ChiSquareQuantile(0.975, 2.0 * r * t + 2.0) / (2.0 * t); };
+  double lo = std::max(hours, 1e-9), hi = lo;
+  if (upper(lo) <= bound) return lo;
+  while (upper(hi) > bound) hi *= 2.0;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (upper(mid) > bound ? lo : hi) = mid;
+  }
+  return hi;
+}
+
 std::pair<double, double> WilsonInterval(long x, long n) {
   if (n <= 0) return {0.0, 1.0};
   const double z = 1.959963984540054, nn = static_cast<double>(n), ph = static_cast<double>(x) / nn;
@@ -329,6 +343,26 @@ void WriteCampaignTables(const Campaign& c, const CampaignReport& rep, const std
               "\n";
       }
       md += "\n";
+    }
+    if (c.outputs.false_alarm_bound && c.calibration.enabled) {
+      const double bound = *c.outputs.false_alarm_bound, target = c.calibration.false_alarms_per_hour;
+      for (const auto& m : c.methods) {
+        md += "## False-alarm rate against the target (" + m.name + ")\n\nCalibration target " +
+              common::FormatFixed(target, 3) + " per hour; bound on the 95 % upper end (Poisson) " +
+              common::FormatFixed(bound, 3) +
+              " per hour. Hours needed: the fault-free hours at which the upper end would reach the bound if "
+              "alarms kept coming at the measured rate.\n\n| Channel | Hours | False alarms | Rate (1/h) | 95 % upper "
+              "(1/h) | Rate <= target | Upper <= bound | Hours needed |\n|---|---:|---:|---:|---:|---|---|---:|\n";
+        for (const auto& f : rep.false_alarms) {
+          if (f.method != m.name) continue;
+          const double need = f.hours_for_bound(bound);
+          md += "| " + f.channel + " | " + common::FormatFixed(f.hours, 2) + " | " + std::to_string(f.alarms) + " | " +
+                common::FormatFixed(f.rate(), 3) + " | " + common::FormatFixed(f.rate_hi(), 3) + " | " +
+                (f.rate() <= target ? "yes" : "no") + " | " + (f.rate_hi() <= bound ? "yes" : "no") + " | " +
+                (std::isfinite(need) ? common::FormatFixed(need, 1) : std::string("never at this rate")) + " |\n";
+        }
+        md += "\n";
+      }
     }
     for (size_t mi = 0; mi < c.methods.size(); ++mi)
       for (const auto& f : rep.false_alarms) {

@@ -45,6 +45,9 @@ struct FalseAlarmAggregate {
   double rate() const { return hours > 0 ? alarms / hours : 0.0; }
   double rate_lo() const;  ///< 95 % Garwood interval, 1/h
   double rate_hi() const;
+  /// Fault-free hours at which rate_hi() would be at or below `bound` if alarms kept coming at
+  /// rate() (at least `hours`); +inf when rate() >= bound.
+  double hours_for_bound(double bound) const;
 };
 
 struct CampaignReport {
