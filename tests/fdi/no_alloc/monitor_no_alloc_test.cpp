@@ -22,16 +22,6 @@ void* __libc_memalign(size_t alignment, size_t size);
 }
 namespace {
 
-// A residual spec by its first four fields (the others at their defaults).
-inline ResidualSpec Spec(std::string channel, std::vector<std::string> outputs = {}, std::vector<double> weights = {},
-                         int smoothing = 1) {
-  ResidualSpec s;
-  s.channel = std::move(channel);
-  s.outputs = std::move(outputs);
-  s.weights = std::move(weights);
-  s.smoothing = smoothing;
-  return s;
-}
 bool g_counting = false;
 long g_allocations = 0;
 }  // namespace
@@ -62,6 +52,17 @@ int posix_memalign(void** p, size_t alignment, size_t size) {
 
 namespace helisim::fdi {
 namespace {
+
+// A residual spec by its first four fields (the others at their defaults).
+inline ResidualSpec Spec(std::string channel, std::vector<std::string> outputs = {}, std::vector<double> weights = {},
+                         int smoothing = 1) {
+  ResidualSpec s;
+  s.channel = std::move(channel);
+  s.outputs = std::move(outputs);
+  s.weights = std::move(weights);
+  s.smoothing = smoothing;
+  return s;
+}
 
 constexpr double kDt = 0.01;
 
