@@ -11,20 +11,32 @@ endif()
 option(HELISIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HELISIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HELISIM_FDI_ONLY "Build only the fdi/ library (for flight software)" OFF)
-option(HELISIM_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+option(HELISIM_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; implies HELISIM_SANITIZE)" OFF)
+option(HELISIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer; the test suite is then the
+  part that reads user input and the FDI core (tests/CMakeLists.txt)" OFF)
 
 set(HELISIM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# The sanitizer build (scripts/setup.sh test runs it after the normal one): every library and test
+# compiled with ASan and UBSan, any report fatal; with the fuzz targets, libFuzzer's coverage too.
+if(HELISIM_BUILD_FUZZ)
+  set(HELISIM_SANITIZE ON)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HELISIM_BUILD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(HELISIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # common/ and fdi/ depend on Eigen (and yaml-cpp for the file formats) only and are built first, so
 # that the FDI can be built alone.
 add_subdirectory(common)
 add_subdirectory(fdi)
-# the ULog fuzz target needs only the ULog reader: it builds with HELISIM_FDI_ONLY too
-if(HELISIM_BUILD_FUZZ)
-  add_subdirectory(fuzz)
-endif()
 if(HELISIM_FDI_ONLY)
   return()
 endif()
@@ -53,6 +65,9 @@ if(HELISIM_BUILD_TESTS)
   include(GoogleTest)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(HELISIM_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(HELISIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

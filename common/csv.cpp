@@ -49,7 +49,7 @@ bool CsvReader::Next(std::vector<std::string>* fields) {
   if (options_.skip_blank_and_comments) SkipBlankAndComments();
   if (pos_ >= text_.size()) return false;
   record_line_ = next_line_;
-  const size_t start = pos_;
+  const size_t start = record_start_ = pos_;
   std::string cur;
   bool quoted = false;      // inside a quoted field
   bool was_quoted = false;  // the current field started with a quote

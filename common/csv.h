@@ -37,7 +37,9 @@ struct CsvOptions {
 /// Reads records one at a time from CSV text, tracking the line each record starts on.
 class CsvReader {
  public:
-  explicit CsvReader(std::string_view text, CsvOptions options = {}) : text_(text), options_(options) {}
+  /// `first_line`: the line number of the text's first line (a chunk of a larger file).
+  explicit CsvReader(std::string_view text, CsvOptions options = {}, int first_line = 1)
+      : text_(text), options_(options), next_line_(first_line) {}
   /// The next record's fields; false at the end of the text. A quoted field left open at the end
   /// of the text ends there (unterminated() tells).
   bool Next(std::vector<std::string>* fields);
@@ -47,6 +49,8 @@ class CsvReader {
   std::string_view raw() const { return raw_; }
   /// The last record ended inside an open quote.
   bool unterminated() const { return unterminated_; }
+  /// Offset in the text of the start of the record Next() returned last.
+  size_t record_start() const { return record_start_; }
 
  private:
   void SkipBlankAndComments();
@@ -56,6 +60,7 @@ class CsvReader {
   size_t pos_ = 0;
   int next_line_ = 1;
   int record_line_ = 0;
+  size_t record_start_ = 0;
   std::string_view raw_;
   bool unterminated_ = false;
 };

@@ -47,6 +47,39 @@ std::string SyntaxError(const std::string& origin, const YAML::Exception& e) {
          ": YAML syntax error: " + e.msg;
 }
 
+// Refuses a document nested deeper than kYamlMaxDepth or holding more than kYamlMaxNodes nodes
+// once its aliases are expanded (an alias is visited as many times as it is used: a few lines of
+// anchors can name a billion nodes, and every reader walks the tree).
+void CheckSize(const YAML::Node& root, const std::string& origin) {
+  long budget = kYamlMaxNodes;
+  struct Frame {
+    YAML::Node node;
+    int depth;
+  };
+  std::vector<Frame> stack{{root, 1}};
+  while (!stack.empty()) {
+    Frame f = std::move(stack.back());
+    stack.pop_back();
+    const YAML::Mark m = f.node.Mark();
+    const auto at = [&](const std::string& what) {
+      throw InputError(origin + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": " + what,
+                       {origin, m.line + 1, m.column + 1, ""});
+    };
+    if (--budget < 0)
+      at("the document expands to more than " + std::to_string(kYamlMaxNodes) +
+         " nodes (anchors and aliases are counted each time they are used)");
+    if (f.depth > kYamlMaxDepth) at("nested deeper than " + std::to_string(kYamlMaxDepth) + " levels");
+    if (f.node.IsSequence()) {
+      for (const auto& item : f.node) stack.push_back({item, f.depth + 1});
+    } else if (f.node.IsMap()) {
+      for (const auto& kv : f.node) {
+        stack.push_back({kv.first, f.depth + 1});
+        stack.push_back({kv.second, f.depth + 1});
+      }
+    }
+  }
+}
+
 // The one document of `text` (a second document is an error); a null node for an empty text.
 YAML::Node ParseText(const std::string& text, const std::string& origin) {
   try {
@@ -57,7 +90,9 @@ YAML::Node ParseText(const std::string& text, const std::string& origin) {
           origin + ":" + std::to_string(m.line + 1) + ":1: a second YAML document ('---'): a file holds one",
           {origin, m.line + 1, 1, ""});
     }
-    return docs.empty() ? YAML::Node() : docs[0];
+    if (docs.empty()) return YAML::Node();
+    CheckSize(docs[0], origin);
+    return docs[0];
   } catch (const YAML::Exception& e) {
     throw InputError(SyntaxError(origin, e), {origin, e.mark.line + 1, e.mark.column + 1, ""});
   }

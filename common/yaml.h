@@ -34,6 +34,13 @@
 
 namespace helisim::common {
 
+/// Resource limits of every YAML document read (LoadFile, LoadString, LoadDocument): deeper nesting,
+/// or more nodes once anchors and aliases are expanded, is refused with the file and line. The
+/// shipped files are at most 6 levels deep and hold at most ~15,000 nodes; a model or bank file of
+/// order 100 on 12 outputs holds ~150,000.
+inline constexpr int kYamlMaxDepth = 64;
+inline constexpr long kYamlMaxNodes = 1'000'000;
+
 /// The number a YAML scalar spells, read exactly (the nearest double, std::from_chars): decimal and
 /// exponent forms with an optional sign ("0.1", "-2", "+1e-300", ".5"), and YAML's `.inf`, `+.inf`,
 /// `-.inf`, `.nan` (also spelled `.Inf`/`.INF`, `.NaN`/`.NAN`). nullopt for anything else: a word,

@@ -25,59 +25,139 @@ std::vector<std::string> SplitNames(const std::string& list) {
   return out;
 }
 
-LogTable LogTable::ReadCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LogFormatError(path + ": cannot open the log file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseCsv(ss.str(), path);
-}
+// Parses records as they come, chunk by chunk: a file is never held whole in memory, only its
+// numbers (8 bytes per cell) and a chunk of text.
+class LogTable::Parser {
+ public:
+  Parser(LogTable* t, const std::string& origin) : t_(t), origin_(origin) { t_->origin_ = origin; }
 
-LogTable LogTable::ParseCsv(const std::string& text, const std::string& origin) {
-  LogTable t;
-  t.origin_ = origin;
-  common::CsvReader reader(text, {/*trim=*/true, /*skip_blank_and_comments=*/true});
-  std::vector<std::string> fields;
-  bool have_header = false;
-  while (reader.Next(&fields)) {
-    const int line_no = reader.line();
-    if (reader.unterminated()) throw LogFormatError(Where(origin, line_no) + ": a quoted field is not closed");
-    if (!have_header) {
-      for (std::size_t c = 0; c < fields.size(); ++c) {
-        if (fields[c].empty())
-          throw LogFormatError(Where(origin, line_no) + ": header column " + std::to_string(c + 1) + " has no name");
-        for (std::size_t b = 0; b < c; ++b)
-          if (fields[b] == fields[c])
-            throw LogFormatError(Where(origin, line_no) + ": column name '" + fields[c] + "' appears twice (columns " +
-                                 std::to_string(b + 1) + " and " + std::to_string(c + 1) + ")");
+  // Parses the complete records of `text` (whose first line is line `first_line`); returns the
+  // offset where an incomplete record starts (a quoted field still open at the end of the text,
+  // unless `last`), text.size() when all were complete. *next_line: the line after the last record.
+  size_t Feed(std::string_view text, int first_line, bool last, int* next_line) {
+    common::CsvReader reader(text, {/*trim=*/true, /*skip_blank_and_comments=*/true}, first_line);
+    while (reader.Next(&fields_)) {
+      const int line_no = reader.line();
+      if (reader.unterminated()) {
+        if (!last) {
+          *next_line = line_no;
+          return reader.record_start();
+        }
+        throw LogFormatError(Where(origin_, line_no) + ": a quoted field is not closed");
       }
-      t.names_ = fields;
-      t.data_.assign(fields.size(), {});
-      have_header = true;
-      continue;
+      if (reader.raw().size() > kMaxRecordBytes) TooLong(line_no);
+      Record(line_no);
     }
-    if (fields.size() != t.names_.size()) {
-      throw LogFormatError(Where(origin, line_no) + ": " + std::to_string(fields.size()) + " fields, the header has " +
-                           std::to_string(t.names_.size()));
+    *next_line = -1;
+    return text.size();
+  }
+
+  void TooLong(int line_no) const {
+    throw LogFormatError(Where(origin_, line_no) + ": a record longer than " + std::to_string(kMaxRecordBytes >> 20) +
+                         " MiB (is this a CSV log?)");
+  }
+
+  void Finish() {
+    if (!have_header_) throw LogFormatError(origin_ + ": empty log (no header row)");
+    t_->rows_ = static_cast<Eigen::Index>(t_->lines_.size());
+  }
+
+ private:
+  void Record(int line_no) {
+    if (!have_header_) {
+      if (fields_.size() > kMaxColumns)
+        throw LogFormatError(Where(origin_, line_no) + ": " + std::to_string(fields_.size()) +
+                             " columns in the header; at most " + std::to_string(kMaxColumns) + " are read");
+      std::vector<std::string> sorted = fields_;
+      std::sort(sorted.begin(), sorted.end());
+      for (std::size_t c = 0; c < fields_.size(); ++c) {
+        if (fields_[c].empty())
+          throw LogFormatError(Where(origin_, line_no) + ": header column " + std::to_string(c + 1) + " has no name");
+      }
+      if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+        for (std::size_t c = 0; c < fields_.size(); ++c)
+          for (std::size_t b = 0; b < c; ++b)
+            if (fields_[b] == fields_[c])
+              throw LogFormatError(Where(origin_, line_no) + ": column name '" + fields_[c] +
+                                   "' appears twice (columns " + std::to_string(b + 1) + " and " +
+                                   std::to_string(c + 1) + ")");
+      }
+      t_->names_ = fields_;
+      t_->data_.assign(fields_.size(), {});
+      have_header_ = true;
+      return;
     }
-    for (std::size_t c = 0; c < fields.size(); ++c) {
+    if (fields_.size() != t_->names_.size()) {
+      throw LogFormatError(Where(origin_, line_no) + ": " + std::to_string(fields_.size()) +
+                           " fields, the header has " + std::to_string(t_->names_.size()));
+    }
+    for (std::size_t c = 0; c < fields_.size(); ++c) {
       double v = std::nan("");
-      if (!fields[c].empty()) {
-        const char* s = fields[c].c_str();
+      if (!fields_[c].empty()) {
+        const char* s = fields_[c].c_str();
         char* end = nullptr;
         errno = 0;
         v = std::strtod(s, &end);
         if (end == s || *end != '\0') {
-          throw LogFormatError(Where(origin, line_no) + ": column " + std::to_string(c + 1) + " ('" + t.names_[c] +
-                               "'): '" + fields[c] + "' is not a number");
+          throw LogFormatError(Where(origin_, line_no) + ": column " + std::to_string(c + 1) + " ('" + t_->names_[c] +
+                               "'): '" + fields_[c] + "' is not a number");
         }
       }
-      t.data_[c].push_back(v);
+      t_->data_[c].push_back(v);
     }
-    t.lines_.push_back(line_no);
+    t_->lines_.push_back(line_no);
   }
-  if (!have_header) throw LogFormatError(origin + ": empty log (no header row)");
-  t.rows_ = static_cast<Eigen::Index>(t.lines_.size());
+
+  LogTable* t_;
+  std::string origin_;
+  std::vector<std::string> fields_;
+  bool have_header_ = false;
+};
+
+LogTable LogTable::ReadCsv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw LogFormatError(path + ": cannot open the log file");
+  LogTable t;
+  Parser parser(&t, path);
+  constexpr std::size_t kChunk = 1 << 22;
+  std::string buf;
+  int line = 1;
+  for (;;) {
+    const std::size_t had = buf.size();
+    buf.resize(had + kChunk);
+    in.read(buf.data() + had, static_cast<std::streamsize>(kChunk));
+    buf.resize(had + static_cast<std::size_t>(in.gcount()));
+    if (in.bad()) throw LogFormatError(path + ": read error");
+    const bool last = in.eof();
+    // complete lines only (the rest waits for the next chunk); a record whose quoted field spans
+    // the cut is handed back by Feed
+    const std::size_t nl = last ? buf.size() : buf.rfind('\n');
+    if (nl == std::string::npos) {
+      if (buf.size() > kMaxRecordBytes) parser.TooLong(line);
+      continue;
+    }
+    const std::size_t cut = last ? buf.size() : nl + 1;
+    int next_line = -1;
+    const std::size_t used = parser.Feed(std::string_view(buf).substr(0, cut), line, last, &next_line);
+    if (last) break;
+    if (used < cut) {
+      if (cut - used > kMaxRecordBytes) parser.TooLong(next_line);
+      line = next_line;
+    } else {
+      line += static_cast<int>(std::count(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(cut), '\n'));
+    }
+    buf.erase(0, used);
+  }
+  parser.Finish();
+  return t;
+}
+
+LogTable LogTable::ParseCsv(const std::string& text, const std::string& origin) {
+  LogTable t;
+  Parser parser(&t, origin);
+  int next_line = -1;
+  parser.Feed(text, 1, /*last=*/true, &next_line);
+  parser.Finish();
   return t;
 }
 

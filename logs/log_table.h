@@ -26,8 +26,14 @@ struct RowRange {
 
 class LogTable {
  public:
-  /// Reads and parses a CSV file. Throws LogFormatError (cannot open, bad header, wrong field count,
-  /// non-numeric cell: with file:line and column).
+  /// A record longer than this, or a header of more columns, is refused with its line (a file that
+  /// is not a CSV log, or a corrupt one), before it can take the memory of a log.
+  static constexpr std::size_t kMaxRecordBytes = std::size_t{1} << 20;
+  static constexpr std::size_t kMaxColumns = 10000;
+
+  /// Reads and parses a CSV file, a chunk at a time (the memory it takes is the numbers', not the
+  /// text's). Throws LogFormatError (cannot open, bad header, wrong field count, non-numeric cell,
+  /// a record or header beyond the limits below: with file:line and column).
   static LogTable ReadCsv(const std::string& path);
   /// Parses CSV text; `origin` names it in error messages.
   static LogTable ParseCsv(const std::string& text, const std::string& origin);
@@ -56,6 +62,7 @@ class LogTable {
   Eigen::MatrixXd Columns(const std::vector<std::string>& names, const RowRange& range) const;
 
  private:
+  class Parser;
   std::string origin_;
   std::vector<std::string> names_;
   std::vector<std::vector<double>> data_;  // data_[column][row]

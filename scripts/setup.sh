@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # helisim set-up: installs the Debian packages that are missing, builds in Release, then
 #   scripts/setup.sh run    flies scenarios/default.yaml into out/default
-#   scripts/setup.sh test   runs the whole test suite (ctest)
+#   scripts/setup.sh test   runs the whole test suite (ctest), then builds the sanitizer build
+#                           (clang, ASan + UBSan, build-asan/) and runs its suite and the fuzz smoke runs
 #   scripts/setup.sh build  only builds
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +16,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
   libopenmpi-dev openmpi-bin libhdf5-dev
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -38,6 +40,15 @@ case "$mode" in
     echo "helisim: the outputs are in out/default/ (log.csv, events.csv, summary.json, scenario.resolved.yaml, *.png)"
     ;;
   test)
-    ctest --test-dir build --output-on-failure -j"$jobs" --timeout 600
+    status=0
+    ctest --test-dir build --output-on-failure -j"$jobs" --timeout 600 || status=$?
+    # the sanitizer build: what reads user input and the FDI core, with ASan and UBSan (any report
+    # fails its test), and a smoke run of every fuzz target (README, "Reliability")
+    cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DHELISIM_BUILD_FUZZ=ON -DHELISIM_BUILD_BENCHMARKS=OFF >/dev/null
+    cmake --build build-asan -j"$jobs" --target sanitize_suite
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900 || status=$?
+    exit "$status"
     ;;
 esac

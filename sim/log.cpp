@@ -8,7 +8,7 @@
 
 namespace helisim::sim {
 
-CsvLogWriter::CsvLogWriter(const std::string& path) : path_(path) {
+CsvLogWriter::CsvLogWriter(const std::string& path) : path_(path), part_(path + ".part") {
   // the file is created by Begin(), when the run has been set up: a run that fails before it
   // starts leaves no empty log behind
   buffer_.reserve(1 << 17);
@@ -32,8 +32,13 @@ void CsvLogWriter::Flush() {
 }
 
 void CsvLogWriter::Begin(const std::vector<LogColumn>& columns) {
-  if (!file_) file_ = std::fopen(path_.c_str(), "wb");
-  if (!file_) throw OutputError(path_ + ": cannot open for writing");
+  if (!file_) {
+    std::remove(path_.c_str());  // a log of an earlier run must not stand beside this one's .part
+    file_ = std::fopen(part_.c_str(), "wb");
+    if (!file_) throw OutputError(path_ + ": cannot open for writing");
+    // no stdio buffer: Flush() hands the kernel whole rows only, so the file never ends mid-row
+    std::setvbuf(file_, nullptr, _IONBF, 0);
+  }
   for (size_t i = 0; i < columns.size(); ++i) {
     if (i) buffer_ += ',';
     buffer_ += columns[i].name;
@@ -58,6 +63,7 @@ void CsvLogWriter::End() {
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   if (!ok || !closed) throw OutputError(path_ + ": write failed (disk full?)");
+  if (std::rename(part_.c_str(), path_.c_str()) != 0) throw OutputError(path_ + ": cannot rename " + part_);
 }
 
 void MemoryLog::Begin(const std::vector<LogColumn>& columns) {

@@ -29,6 +29,9 @@ class LogSink {
 };
 
 /// Writes CSV (header row of names, then rows). Throws OutputError if the file cannot be written.
+/// Whole or absent: the rows go to `<path>.part`, in writes of whole rows only, and End() renames it
+/// to `path`; a run stopped by a signal still ends through End(), so its log ends on a whole row, and
+/// a process killed outright leaves only the `.part` file, which no command reads.
 class CsvLogWriter final : public LogSink {
  public:
   explicit CsvLogWriter(const std::string& path);
@@ -40,6 +43,7 @@ class CsvLogWriter final : public LogSink {
  private:
   void Flush();
   std::string path_;
+  std::string part_;
   std::FILE* file_ = nullptr;
   std::string buffer_;
 };

@@ -19,6 +19,23 @@ helisim_test_dir(fdi helisim_fdi helisim_fdi_io)
 helisim_test_dir(sensors helisim_sensors)
 helisim_test_dir(logs helisim_logs)
 helisim_test_dir(sim helisim_sim)
+
+# The sanitizer build (HELISIM_SANITIZE, scripts/setup.sh test): the suites above cover every reader of
+# user input (common: YAML, CSV; fdi: the FDI core and its model/bank/threshold files; logs: ULog, CSV
+# logs, maps; sim: scenarios, the fdi: section, the closed loop) and the fuzz targets smoke-run.
+# Left out: the campaign and command-line suites (they fly hundreds of runs through the same code, and
+# through processes and MPI; 3-5x slower under ASan than the rest together), the allocation counter
+# (it replaces malloc, as ASan does), the golden hashes (another compiler's last bits), the package,
+# layering and format checks (no code of ours runs).
+if(HELISIM_SANITIZE)
+  add_custom_target(sanitize_suite)
+  add_dependencies(sanitize_suite common_tests dynamics_tests fdi_tests sensors_tests logs_tests sim_tests)
+  if(HELISIM_BUILD_FUZZ)
+    add_dependencies(sanitize_suite ulog_fuzz csv_log_fuzz log_map_fuzz model_fuzz thresholds_fuzz fdi_config_fuzz
+                     scenario_fuzz campaign_fuzz)
+  endif()
+  return()
+endif()
 helisim_test_dir(campaign helisim_campaign)
 helisim_test_dir(tools helisim_cli helisim_opencv)
 add_dependencies(tools_tests helisim)  # the CLI tests run the built binary

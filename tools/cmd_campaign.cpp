@@ -1,7 +1,6 @@
 // helisim campaign: Monte Carlo campaigns on threads (--jobs) or MPI ranks (mpirun)
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,15 +19,13 @@
 #include "sim/summary.h"
 #include "tools/campaign_plots.h"
 #include "tools/commands.h"
+#include "tools/interrupt.h"
 #include "tools/run_plots.h"
 
 namespace fs = std::filesystem;
 
 namespace helisim::tools {
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void OnCampaignSignal(int) { g_stop.store(true); }
 
 struct CampaignArgs {
   std::string file;
@@ -154,9 +151,10 @@ int DoReplay(const CampaignArgs& a, const campaign::Campaign& c) {
   sim::TeeLog tee;
   tee.Add(csv.get());
   if (!a.no_plots) tee.Add(&memory);
+  InterruptScope interrupt;
   sim::RunOptions opt;
   opt.log = &tee;
-  opt.stop = &g_stop;
+  opt.stop = interrupt.flag();
   std::printf("helisim: replaying run %ld of %s (method %s, %s, seed %llu)\n", a.replay, a.file.c_str(),
               c.methods[static_cast<size_t>(plan.method)].name.c_str(),
               c.cells[static_cast<size_t>(plan.cell)].CaseName().c_str(), static_cast<unsigned long long>(plan.seed));
@@ -169,7 +167,7 @@ int DoReplay(const CampaignArgs& a, const campaign::Campaign& c) {
   if (!a.no_plots) WriteRunPlots(sc, memory, a.out);
   std::printf("status: %s (%s); outputs in %s/ (row.csv is the run's runs.csv row)\n",
               sim::RunStatusName(r.status).c_str(), r.status_reason.c_str(), a.out.c_str());
-  return r.status == sim::RunStatus::kInterrupted ? 130 : 0;
+  return r.status == sim::RunStatus::kInterrupted ? interrupt.exit_code() : 0;
 }
 
 int DoCampaign(const CampaignArgs& a) {
@@ -189,9 +187,7 @@ int DoCampaign(const CampaignArgs& a) {
   const int rank = comm ? comm->rank() : 0;
   const int size = comm ? comm->size() : 1;
 
-  g_stop.store(false);
-  auto prev_int = std::signal(SIGINT, OnCampaignSignal);
-  auto prev_term = std::signal(SIGTERM, OnCampaignSignal);
+  InterruptScope interrupt;
   Progress progress(a.quiet || rank != 0);
   if (rank == 0 && !a.quiet)
     std::fprintf(stderr,
@@ -203,7 +199,7 @@ int DoCampaign(const CampaignArgs& a) {
   opt.jobs = a.jobs;
   opt.resume = a.resume;
   opt.training_dir = a.training;
-  opt.stop = &g_stop;
+  opt.stop = interrupt.flag();
   opt.comm = comm.get();
   opt.max_runs = a.stop_after;
   opt.progress = [&progress](const campaign::CampaignProgress& p) { progress(p); };
@@ -217,15 +213,13 @@ int DoCampaign(const CampaignArgs& a) {
     }
     throw;
   }
-  std::signal(SIGINT, prev_int);
-  std::signal(SIGTERM, prev_term);
   progress.Finish();
-  if (rank != 0) return s.interrupted ? 130 : 0;
+  if (rank != 0) return s.interrupted ? interrupt.exit_code() : 0;
 
   if (!s.complete) {
     std::fprintf(stderr, "campaign: %ld of %ld runs done%s; finish with: helisim campaign %s --out %s --resume\n",
                  s.done, s.total, s.interrupted ? " (interrupted)" : "", a.file.c_str(), a.out.c_str());
-    return s.interrupted ? 130 : 0;
+    return s.interrupted ? interrupt.exit_code() : 0;
   }
   const campaign::CampaignReport rep = campaign::BuildCampaignReport(c, a.out, s.thresholds);
   campaign::WriteCampaignTables(c, rep, a.out);

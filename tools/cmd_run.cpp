@@ -1,7 +1,6 @@
 // helisim run / check / bench
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -17,15 +16,13 @@
 #include "tools/cli_util.h"
 #include "tools/commands.h"
 #include "tools/fdi_plots.h"
+#include "tools/interrupt.h"
 #include "tools/run_plots.h"
 
 namespace fs = std::filesystem;
 
 namespace helisim::tools {
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void OnSigint(int) { g_interrupted.store(true); }
 
 struct RunArgs {
   std::string scenario;
@@ -58,16 +55,14 @@ int DoRun(const RunArgs& a) {
   }
   if (!a.no_plots) tee.Add(&memory);
 
-  g_interrupted.store(false);
-  auto previous = std::signal(SIGINT, OnSigint);
+  InterruptScope interrupt;
   sim::RunOptions opt;
   opt.log = tee.empty() ? nullptr : &tee;
-  opt.stop = &g_interrupted;
+  opt.stop = interrupt.flag();
   std::printf("helisim: flying %s (%s, seed %llu, %.1f s at %.0f Hz)\n", a.scenario.c_str(), sc.name.c_str(),
               static_cast<unsigned long long>(sc.seed), sc.duration, sc.control_rate);
   std::fflush(stdout);
   sim::RunResult r = sim::Run(sc, opt);
-  std::signal(SIGINT, previous);
   csv.reset();  // flush and close log.csv before the summary says it is complete
 
   common::WriteFileAtomic(a.out + "/summary.json", sim::SummaryJson(sc, r, HELISIM_VERSION));
@@ -92,7 +87,7 @@ int DoRun(const RunArgs& a) {
               a.no_log ? "" : ", log.csv");
   for (const auto& p : plots) std::printf(", %s", fs::path(p).filename().c_str());
   std::printf("\n");
-  return r.status == sim::RunStatus::kInterrupted ? 130 : 0;
+  return r.status == sim::RunStatus::kInterrupted ? interrupt.exit_code() : 0;
 }
 
 int DoCheck(const std::string& path) {

@@ -239,5 +239,50 @@ TEST(YamlMap, RethrowAsKeepsMessageAndLocation) {
   EXPECT_EQ(RethrowAs<FormatError>([] { return YamlMap::LoadDocument("k: 2\n", "f.yaml").AnyNumber("k"); }), 2.0);
 }
 
+// Anchors and aliases that expand beyond kYamlMaxNodes ("billion laughs": nine lines naming 10^9
+// nodes) are refused with the file and line, by every loader, without walking them all.
+TEST(YamlLimits, AliasExpansionRefused) {
+  std::string text = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 9; ++i) {
+    text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int j = 0; j < 10; ++j) text += (j ? ", *a" : "*a") + std::to_string(i - 1);
+    text += "]\n";
+  }
+  for (int loader = 0; loader < 2; ++loader) {
+    const InputError e = ErrorOf([&] {
+      if (loader == 0)
+        YamlMap::LoadString(text, "bomb.yaml");
+      else
+        YamlMap::LoadDocument(text, "bomb.yaml");
+    });
+    EXPECT_NE(std::string(e.what()).find("more than 1000000 nodes (anchors and aliases"), std::string::npos)
+        << e.what();
+    EXPECT_EQ(e.location().file, "bomb.yaml");
+    EXPECT_GE(e.location().line, 1);
+  }
+  // a few aliases within the limit read as before
+  YamlMap ok = YamlMap::LoadString("base: &b {x: 1}\nuse: *b\n", "ok.yaml");
+  EXPECT_EQ(ok.Map("use").Number("x", 0, 0, 10), 1.0);
+}
+
+TEST(YamlLimits, NestingDepthRefused) {
+  auto nested = [](int depth) {
+    std::string t = "a: ";
+    for (int i = 0; i < depth; ++i) t += "[";
+    t += "1";
+    for (int i = 0; i < depth; ++i) t += "]";
+    return t + "\n";
+  };
+  // the mapping at the top, the key and the value: depth 62 lists fit in 64 levels, 63 do not
+  EXPECT_NO_THROW(YamlMap::LoadString(nested(kYamlMaxDepth - 2), "deep.yaml"));
+  const InputError e = ErrorOf([&] { YamlMap::LoadString(nested(kYamlMaxDepth - 1), "deep.yaml"); });
+  EXPECT_NE(std::string(e.what()).find("nested deeper than 64 levels"), std::string::npos) << e.what();
+  ExpectLocation(e, "deep.yaml", 1, 3 + kYamlMaxDepth, "");  // at the scalar 1
+  // far deeper than yaml-cpp's own parser guard: still an InputError with the line, not a crash
+  const InputError g = ErrorOf([&] { YamlMap::LoadString(nested(100000), "deeper.yaml"); });
+  EXPECT_EQ(g.location().file, "deeper.yaml") << g.what();
+  EXPECT_EQ(g.location().line, 1) << g.what();
+}
+
 }  // namespace
 }  // namespace helisim::common

@@ -2,6 +2,12 @@
 
 #include "logs/log_table.h"
 
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "logs/errors.h"
@@ -75,6 +81,73 @@ TEST(LogTable, ErrorsNameFileLineAndColumn) {
       [] { LogTable::ParseCsv("time,a\n0,1\n", "n.csv").SelectTime(std::nullopt, std::nullopt); }, "no column 't'");
   // all errors are InputErrors (exit code 2 in tools/)
   EXPECT_THROW(t.Columns({"zz"}, all), InputError);
+}
+
+// The file is read a chunk (4 MiB) at a time: a log of several chunks, with comments, blank lines and
+// a quoted field holding a line break placed across the chunk boundaries, reads exactly as the same
+// text parsed whole, with the same line numbers, and an error past the first chunk names its line.
+TEST(LogTable, ReadInChunksEqualsParsedWhole) {
+  std::string text = "t,a,b\n";
+  int line = 1;
+  for (int i = 0; i < 700000; ++i) {
+    if (i % 100000 == 7) {
+      text += "# comment with a \" quote\n\n";
+      line += 2;
+    }
+    if (i % 65536 == 3) {
+      text += std::to_string(i * 0.01) + ",\"\n" + std::to_string(i) + "\"," + std::to_string(-i) + "\n";
+      line += 2;
+      continue;
+    }
+    text += std::to_string(i * 0.01) + "," + std::to_string(i) + "," + std::to_string(-i) + "\n";
+    ++line;
+  }
+  ASSERT_GT(text.size(), 3u * (1u << 22));
+  const std::string path = ::testing::TempDir() + "/helisim_chunks_" + std::to_string(::getpid()) + ".csv";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << text;
+  }
+  const LogTable whole = LogTable::ParseCsv(text, path);
+  const LogTable read = LogTable::ReadCsv(path);
+  ASSERT_EQ(read.rows(), whole.rows());
+  EXPECT_EQ(read.rows(), 700000);
+  const RowRange all{0, read.rows()};
+  EXPECT_TRUE((read.Columns({"t", "a", "b"}, all).array() == whole.Columns({"t", "a", "b"}, all).array()).all());
+  for (Eigen::Index r : {Eigen::Index{0}, Eigen::Index{3}, Eigen::Index{65539}, Eigen::Index{400000}, read.rows() - 1})
+    EXPECT_EQ(read.LineOf(r), whole.LineOf(r)) << r;
+  EXPECT_EQ(read.LineOf(read.rows() - 1), line);
+  // a bad cell far past the first chunk
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << text << "1,x,2\n";
+  }
+  ExpectThrowWith<LogFormatError>([&] { LogTable::ReadCsv(path); },
+                                  ":" + std::to_string(line + 1) + ": column 2 ('a'): 'x' is not a number");
+  std::remove(path.c_str());
+}
+
+// A record of 10 MB or a header of 100,000 columns is refused with its line, before it is kept.
+TEST(LogTable, HugeRecordsAndHeadersRefused) {
+  const std::string path = ::testing::TempDir() + "/helisim_huge_" + std::to_string(::getpid()) + ".csv";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << "t,a\n0,1\n1," << std::string(10 << 20, '7') << "\n";
+  }
+  ExpectThrowWith<LogFormatError>([&] { LogTable::ReadCsv(path); }, ":3: a record longer than 1 MiB");
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << "t,a\n0,1\n1,\"" << std::string(10 << 20, '7') << "\n";  // and a quote never closed
+  }
+  ExpectThrowWith<LogFormatError>([&] { LogTable::ReadCsv(path); }, ":3: a record longer than 1 MiB");
+  {
+    std::ofstream f(path, std::ios::binary);
+    for (int c = 0; c < 100000; ++c) f << (c ? ",c" : "c") << c;
+    f << "\n";
+  }
+  ExpectThrowWith<LogFormatError>([&] { LogTable::ReadCsv(path); },
+                                  ":1: 100000 columns in the header; at most 10000 are read");
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -124,9 +124,8 @@ class Sensors {
       const Truth xd = traj_(t - s_.gps_delay * kDt);
       const Eigen::Matrix3d Rd = xd.q().toRotationMatrix();
       in.gps_new = true;
-      in.gps_p_W = xd.p + Rd * s_.r_gps_B + Vec3(s_.gps_sigma_ne * N(), s_.gps_sigma_ne * N(), s_.gps_sigma_d * N());
-      in.gps_v_W =
-          xd.v + Rd * xd.w_B().cross(s_.r_gps_B) + Vec3(s_.gps_vel_ne * N(), s_.gps_vel_ne * N(), s_.gps_vel_d * N());
+      in.gps_p_W = xd.p + Rd * s_.r_gps_B + Scaled3(s_.gps_sigma_ne, s_.gps_sigma_ne, s_.gps_sigma_d);
+      in.gps_v_W = xd.v + Rd * xd.w_B().cross(s_.r_gps_B) + Scaled3(s_.gps_vel_ne, s_.gps_vel_ne, s_.gps_vel_d);
     }
     if (k % s_.mag_every == 0) {
       in.mag_new = true;
@@ -148,7 +147,16 @@ class Sensors {
 
  private:
   double N() { return rng_.Normal(); }
-  Vec3 N3() { return Vec3(N(), N(), N()); }
+  // Three draws in separate statements: the order of the arguments of one call is unspecified in C++
+  // (GCC evaluates them right to left, clang left to right). z, y, x is the order the recorded
+  // bounds of these tests were met with.
+  Vec3 N3() { return Scaled3(1.0, 1.0, 1.0); }
+  Vec3 Scaled3(double sx, double sy, double sz) {
+    const double z = sz * N();
+    const double y = sy * N();
+    const double x = sx * N();
+    return Vec3(x, y, z);
+  }
   Trajectory traj_;
   SensorSetup s_;
   helisim::Rng rng_;

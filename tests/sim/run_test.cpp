@@ -129,7 +129,11 @@ TEST(CsvLog, FloatsReadBackBitIdentical) {
     CsvLogWriter w(path);
     w.Begin({{"a", "", ""}, {"b", "", ""}, {"c", "", ""}});
     for (int i = 0; i < 2000; ++i) {
-      std::vector<double> r = {rng.Normal() * std::pow(10.0, rng.Uniform(-300, 300)), rng.Uniform(), 1.0 / (i + 1)};
+      // one draw per statement: the operands of '*' are evaluated in an unspecified order
+      const double mantissa = rng.Normal();
+      const double exponent = rng.Uniform(-300, 300);
+      const double b = rng.Uniform();
+      std::vector<double> r = {mantissa * std::pow(10.0, exponent), b, 1.0 / (i + 1)};
       rows.push_back(r);
       w.Row(r);
     }

@@ -149,6 +149,81 @@ TEST_F(CampaignCli, ResumeAfterKill9FinishesWithNothingLostOrTwice) {
   EXPECT_EQ(seen.size(), 11u);
 }
 
+// A scheduler's SIGTERM (Slurm sends it before SIGKILL): the campaign stops handing out runs, ends
+// the runs in flight as interrupted (they are not journaled and fly again on resume), flushes its
+// journal and says how to resume, with exit code 143; the resumed campaign is the uninterrupted one.
+TEST_F(CampaignCli, SigtermStopsResumablyAndResumeFinishesTheSame) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  const std::string out = scratch_->Path("sigterm");
+  const std::string err = scratch_->Path("sigterm.stderr");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen(err.c_str(), "w", stderr);
+    execl(HELISIM_BINARY, HELISIM_BINARY, "campaign", file_.c_str(), "--out", out.c_str(), "--jobs", "2", "--no-plots",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  long rows = 0;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    rows = Rows(Slurp(out + "/journal.csv")) - 1;
+    if (rows >= 3) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGTERM);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_GE(rows, 3);
+  ASSERT_FALSE(std::filesystem::exists(out + "/runs.csv")) << "finished before the signal; nothing to test";
+  ASSERT_TRUE(WIFEXITED(st)) << "ended by the signal instead of stopping";
+  EXPECT_EQ(WEXITSTATUS(st), 143);
+  EXPECT_NE(Slurp(err).find("(interrupted); finish with: helisim campaign"), std::string::npos) << Slurp(err);
+  const auto r = Sh("campaign " + file_ + " --out " + out + " --resume --jobs 1 --no-plots");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(Slurp(out + "/runs.csv"), ref_);
+}
+
+// The same through mpirun, which passes the SIGTERM on to its ranks (runs ten times longer here, so
+// that the signal, relayed by mpirun, lands before the end).
+TEST_F(CampaignCli, SigtermToMpirunStopsResumably) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not found";
+  std::string text = Slurp(file_);
+  const size_t at = text.find("duration: 4\n");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 12, "duration: 40\n");
+  const std::string file = scratch_->Write("long.yaml", text);
+  const auto ref = Sh("campaign " + file + " --out " + scratch_->Path("long_ref") + " --jobs 2 --no-plots");
+  ASSERT_EQ(ref.code, 0) << ref.out;
+  const std::string out = scratch_->Path("mpi_sigterm");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    execlp("mpirun", "mpirun", "--oversubscribe", "-np", "2", HELISIM_BINARY, "campaign", file.c_str(), "--out",
+           out.c_str(), "--no-plots", "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  long rows = 0;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    rows = Rows(Slurp(out + "/journal.csv")) - 1;
+    if (rows >= 2) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGTERM);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_GE(rows, 2);
+  ASSERT_FALSE(std::filesystem::exists(out + "/runs.csv")) << "finished before the signal; nothing to test";
+  const auto resumed = Sh("campaign " + file + " --out " + out + " --resume --jobs 2 --no-plots");
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_EQ(Slurp(out + "/runs.csv"), Slurp(scratch_->Path("long_ref") + "/runs.csv"));
+}
+
 TEST_F(CampaignCli, ReplayEqualsItsRow) {
   ASSERT_TRUE(ref_ok_) << ref_out_;
   for (const char* run : {"4", "9"}) {
