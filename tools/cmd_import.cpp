@@ -162,11 +162,18 @@ int RunImport(const ImportArgs& a) {
   if (a.has_to) o.to_s = a.to;
   const logs::ImportedLog r = logs::Resample(c, m, o);
   {
-    std::ofstream f(a.out, std::ios::binary);
+    // whole or absent: written beside, renamed into place once complete
+    const std::string part = a.out + ".part";
+    std::ofstream f(part, std::ios::binary);
     if (!f) throw sim::OutputError("cannot write " + a.out);
     logs::WriteImportCsv(r, f);
     f.flush();
-    if (!f) throw sim::OutputError("error while writing " + a.out);
+    f.close();
+    if (!f) {
+      std::remove(part.c_str());
+      throw sim::OutputError("error while writing " + a.out + " (disk full?)");
+    }
+    if (std::rename(part.c_str(), a.out.c_str()) != 0) throw sim::OutputError("cannot rename " + part + " to " + a.out);
   }
   std::ostream& os = std::cout;
   const auto& tl = r.Column("t_log");

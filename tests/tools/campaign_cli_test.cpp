@@ -224,6 +224,35 @@ TEST_F(CampaignCli, SigtermToMpirunStopsResumably) {
   EXPECT_EQ(Slurp(out + "/runs.csv"), Slurp(scratch_->Path("long_ref") + "/runs.csv"));
 }
 
+// A disk that fills mid-campaign (a tmpfs sized to hold half of the journal): the campaign stops
+// with exit code 3 naming the file, keeps the journal it wrote, and once space is freed (the tmpfs
+// grown) resumes to the uninterrupted runs.csv.
+TEST_F(CampaignCli, DiskFullStopsWithExit3AndResumesOnceSpaceIsFreed) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  if (geteuid() != 0) GTEST_SKIP() << "mounting a tmpfs needs root";
+  const std::string mnt = scratch_->Path("tiny_disk");
+  std::filesystem::create_directories(mnt);
+  const auto size_of = [&](const char* f) { return std::filesystem::file_size(scratch_->Path("ref") + "/" + f); };
+  const auto need = size_of("campaign.resolved.yaml") + size_of("journal.csv") / 2;
+  const auto pages = (need + 4095) / 4096;
+  if (std::system(
+          ("mount -t tmpfs -o size=" + std::to_string(pages * 4) + "k tmpfs " + mnt + " 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here";
+  struct Unmount {
+    std::string dir;
+    ~Unmount() { std::system(("umount " + dir + " 2>/dev/null").c_str()); }
+  } unmount{mnt};
+  const std::string out = mnt + "/c";
+  const auto full = Sh("campaign " + file_ + " --out " + out + " --jobs 2 --no-plots");
+  EXPECT_EQ(full.code, 3) << full.out;
+  EXPECT_NE(full.out.find(out), std::string::npos) << full.out;
+  ASSERT_FALSE(std::filesystem::exists(out + "/runs.csv")) << full.out;
+  ASSERT_EQ(std::system(("mount -o remount,size=64m " + mnt).c_str()), 0);
+  const auto resumed = Sh("campaign " + file_ + " --out " + out + " --resume --jobs 2 --no-plots");
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_EQ(Slurp(out + "/runs.csv"), ref_);
+}
+
 TEST_F(CampaignCli, ReplayEqualsItsRow) {
   ASSERT_TRUE(ref_ok_) << ref_out_;
   for (const char* run : {"4", "9"}) {
