@@ -45,7 +45,7 @@ case "$mode" in
     # the sanitizer build: what reads user input and the FDI core, with ASan and UBSan (any report
     # fails its test), and a smoke run of every fuzz target (README, "Reliability")
     cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DHELISIM_BUILD_FUZZ=ON -DHELISIM_BUILD_BENCHMARKS=OFF >/dev/null
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DHELISIM_BUILD_FUZZ=ON -DHELISIM_BUILD_BENCHMARKS=OFF -DHELISIM_BUILD_PYTHON=OFF >/dev/null
     cmake --build build-asan -j"$jobs" --target sanitize_suite
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900 || status=$?
