@@ -3,7 +3,7 @@
 # scratch corpus; fails on any finding (crash, sanitizer report, leak, escaped exception, timeout).
 #   smoke.sh TARGET SEED_DIR SECONDS
 set -euo pipefail
-target=$1; seeds=$2; seconds=$3
+target=$(realpath "$1"); seeds=$(realpath "$2"); seconds=$3
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/corpus"
 cd "$work"   # crash-* files land here, and are printed below
