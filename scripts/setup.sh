@@ -16,6 +16,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
   libopenmpi-dev openmpi-bin libhdf5-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
   clang libclang-rt-14-dev
 )
 missing=()
