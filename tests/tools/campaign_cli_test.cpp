@@ -149,6 +149,110 @@ TEST_F(CampaignCli, ResumeAfterKill9FinishesWithNothingLostOrTwice) {
   EXPECT_EQ(seen.size(), 11u);
 }
 
+// A scheduler's SIGTERM (Slurm sends it before SIGKILL): the campaign stops handing out runs, ends
+// the runs in flight as interrupted (they are not journaled and fly again on resume), flushes its
+// journal and says how to resume, with exit code 143; the resumed campaign is the uninterrupted one.
+TEST_F(CampaignCli, SigtermStopsResumablyAndResumeFinishesTheSame) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  const std::string out = scratch_->Path("sigterm");
+  const std::string err = scratch_->Path("sigterm.stderr");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen(err.c_str(), "w", stderr);
+    execl(HELISIM_BINARY, HELISIM_BINARY, "campaign", file_.c_str(), "--out", out.c_str(), "--jobs", "2", "--no-plots",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  long rows = 0;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    rows = Rows(Slurp(out + "/journal.csv")) - 1;
+    if (rows >= 3) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGTERM);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_GE(rows, 3);
+  ASSERT_FALSE(std::filesystem::exists(out + "/runs.csv")) << "finished before the signal; nothing to test";
+  ASSERT_TRUE(WIFEXITED(st)) << "ended by the signal instead of stopping";
+  EXPECT_EQ(WEXITSTATUS(st), 143);
+  EXPECT_NE(Slurp(err).find("(interrupted); finish with: helisim campaign"), std::string::npos) << Slurp(err);
+  const auto r = Sh("campaign " + file_ + " --out " + out + " --resume --jobs 1 --no-plots");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(Slurp(out + "/runs.csv"), ref_);
+}
+
+// The same through mpirun, which passes the SIGTERM on to its ranks (runs ten times longer here, so
+// that the signal, relayed by mpirun, lands before the end).
+TEST_F(CampaignCli, SigtermToMpirunStopsResumably) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not found";
+  std::string text = Slurp(file_);
+  const size_t at = text.find("duration: 4\n");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 12, "duration: 40\n");
+  const std::string file = scratch_->Write("long.yaml", text);
+  const auto ref = Sh("campaign " + file + " --out " + scratch_->Path("long_ref") + " --jobs 2 --no-plots");
+  ASSERT_EQ(ref.code, 0) << ref.out;
+  const std::string out = scratch_->Path("mpi_sigterm");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    execlp("mpirun", "mpirun", "--oversubscribe", "-np", "2", HELISIM_BINARY, "campaign", file.c_str(), "--out",
+           out.c_str(), "--no-plots", "--quiet", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  long rows = 0;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    rows = Rows(Slurp(out + "/journal.csv")) - 1;
+    if (rows >= 2) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGTERM);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_GE(rows, 2);
+  ASSERT_FALSE(std::filesystem::exists(out + "/runs.csv")) << "finished before the signal; nothing to test";
+  const auto resumed = Sh("campaign " + file + " --out " + out + " --resume --jobs 2 --no-plots");
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_EQ(Slurp(out + "/runs.csv"), Slurp(scratch_->Path("long_ref") + "/runs.csv"));
+}
+
+// A disk that fills mid-campaign (a tmpfs sized to hold half of the journal): the campaign stops
+// with exit code 3 naming the file, keeps the journal it wrote, and once space is freed (the tmpfs
+// grown) resumes to the uninterrupted runs.csv.
+TEST_F(CampaignCli, DiskFullStopsWithExit3AndResumesOnceSpaceIsFreed) {
+  ASSERT_TRUE(ref_ok_) << ref_out_;
+  if (geteuid() != 0) GTEST_SKIP() << "mounting a tmpfs needs root";
+  const std::string mnt = scratch_->Path("tiny_disk");
+  std::filesystem::create_directories(mnt);
+  const auto size_of = [&](const char* f) { return std::filesystem::file_size(scratch_->Path("ref") + "/" + f); };
+  const auto need = size_of("campaign.resolved.yaml") + size_of("journal.csv") / 2;
+  const auto pages = (need + 4095) / 4096;
+  if (std::system(
+          ("mount -t tmpfs -o size=" + std::to_string(pages * 4) + "k tmpfs " + mnt + " 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here";
+  struct Unmount {
+    std::string dir;
+    ~Unmount() { std::system(("umount " + dir + " 2>/dev/null").c_str()); }
+  } unmount{mnt};
+  const std::string out = mnt + "/c";
+  const auto full = Sh("campaign " + file_ + " --out " + out + " --jobs 2 --no-plots");
+  EXPECT_EQ(full.code, 3) << full.out;
+  EXPECT_NE(full.out.find(out), std::string::npos) << full.out;
+  ASSERT_FALSE(std::filesystem::exists(out + "/runs.csv")) << full.out;
+  ASSERT_EQ(std::system(("mount -o remount,size=64m " + mnt).c_str()), 0);
+  const auto resumed = Sh("campaign " + file_ + " --out " + out + " --resume --jobs 2 --no-plots");
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_EQ(Slurp(out + "/runs.csv"), ref_);
+}
+
 TEST_F(CampaignCli, ReplayEqualsItsRow) {
   ASSERT_TRUE(ref_ok_) << ref_out_;
   for (const char* run : {"4", "9"}) {
