@@ -2,14 +2,14 @@
 // Shared by the libFuzzer targets: a reader of user input may return or throw common::InputError
 // (the bad-input path, exit 2 in the CLI); any other exception escapes and libFuzzer reports it,
 // as it reports a crash, a leak or a sanitizer finding.
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include <unistd.h>
 
 #include "common/errors.h"
 

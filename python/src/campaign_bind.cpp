@@ -7,10 +7,10 @@
 #include "campaign/export.h"
 #include "campaign/report.h"
 #include "campaign/runner.h"
-#include "python/src/training_data.h"
 #include "common/file.h"
 #include "common/format.h"
 #include "python/src/bindings.h"
+#include "python/src/training_data.h"
 #include "sim/errors.h"
 #include "tools/campaign_plots.h"
 

@@ -29,10 +29,12 @@ def test_identify_on_a_simulated_log_matches_the_cli_model_file(helisim, cli_def
         for name in ("A", "B", "C", "D", "K", "input_offset", "output_offset", "input_scale", "output_scale"):
             assert same_bits(getattr(a, name), getattr(b, name)), name
     # one model on all outputs, and load_model of either file kind
-    cli("identify", log, "--inputs", ",".join(INPUTS), "--outputs", ",".join(OUTPUTS), "--order", "6",
+    # (at the automatic order: on 60 s of flight a joint model of three gyros at a small fixed order
+    # predicts gyro_x worse than its mean, which identify refuses since issue 14)
+    cli("identify", log, "--inputs", ",".join(INPUTS), "--outputs", ",".join(OUTPUTS), "--order", "auto",
         "--out", tmp_path / "model.yaml")
-    model = helisim.identify(log, inputs=INPUTS, outputs=OUTPUTS, per_output=False, order=6)
-    assert isinstance(model, helisim.Model) and model.order == 6
+    model = helisim.identify(log, inputs=INPUTS, outputs=OUTPUTS, per_output=False, order="auto")
+    assert isinstance(model, helisim.Model) and model.order >= 1
     with open(tmp_path / "model.yaml") as f:
         assert model.to_yaml() == f.read()
     assert isinstance(helisim.load_model(tmp_path / "model.yaml"), helisim.Model)

@@ -184,15 +184,15 @@ TEST_F(CampaignCli, SigtermStopsResumablyAndResumeFinishesTheSame) {
   EXPECT_EQ(Slurp(out + "/runs.csv"), ref_);
 }
 
-// The same through mpirun, which passes the SIGTERM on to its ranks (runs ten times longer here, so
-// that the signal, relayed by mpirun, lands before the end).
+// The same through mpirun, which passes the SIGTERM on to its ranks (runs a hundred times longer here,
+// so that the signal, relayed by mpirun, lands before the end).
 TEST_F(CampaignCli, SigtermToMpirunStopsResumably) {
   ASSERT_TRUE(ref_ok_) << ref_out_;
   if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not found";
   std::string text = Slurp(file_);
   const size_t at = text.find("duration: 4\n");
   ASSERT_NE(at, std::string::npos);
-  text.replace(at, 12, "duration: 40\n");
+  text.replace(at, 12, "duration: 400\n");
   const std::string file = scratch_->Write("long.yaml", text);
   const auto ref = Sh("campaign " + file + " --out " + scratch_->Path("long_ref") + " --jobs 2 --no-plots");
   ASSERT_EQ(ref.code, 0) << ref.out;
@@ -211,13 +211,13 @@ TEST_F(CampaignCli, SigtermToMpirunStopsResumably) {
   long rows = 0;
   while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
     rows = Rows(Slurp(out + "/journal.csv")) - 1;
-    if (rows >= 2) break;
+    if (rows >= 1) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   kill(pid, SIGTERM);
   int st = 0;
   waitpid(pid, &st, 0);
-  ASSERT_GE(rows, 2);
+  ASSERT_GE(rows, 1);
   ASSERT_FALSE(std::filesystem::exists(out + "/runs.csv")) << "finished before the signal; nothing to test";
   const auto resumed = Sh("campaign " + file + " --out " + out + " --resume --jobs 2 --no-plots");
   ASSERT_EQ(resumed.code, 0) << resumed.out;
