@@ -643,4 +643,33 @@ CampaignRunSummary RunCampaign(const Campaign& c, const CampaignRunOptions& opt)
   return sum;
 }
 
+std::string SessionSummaryJson(const Campaign& c, const CampaignRunSummary& s, int jobs, int ranks,
+                               const std::string& training_h5) {
+  std::string extra = "  \"session\": {\"flown\": " + std::to_string(s.done - s.resumed) +
+                      ", \"resumed\": " + std::to_string(s.resumed) +
+                      ", \"wall_s\": " + common::FormatDouble(s.wall_s) + ", \"jobs\": " + std::to_string(jobs) +
+                      ", \"ranks\": " + std::to_string(ranks) + "}";
+  if (!s.calibration.empty()) {
+    extra += ",\n  \"calibration\": {";
+    for (size_t m = 0; m < s.calibration.size(); ++m) {
+      const auto& cr = s.calibration[m];
+      extra += std::string(m ? ", " : "") + common::JsonString(c.methods[m].name) +
+               ": {\"hours\": " + common::FormatDouble(cr.hours) + ", \"runs\": " + std::to_string(cr.runs) +
+               ", \"false_alarms_per_hour\": " + common::FormatDouble(cr.options.false_alarms_per_hour) +
+               ", \"margin\": " + common::FormatDouble(cr.options.margin) + ", \"channels\": [";
+      for (size_t k = 0; k < cr.channels.size(); ++k) {
+        const auto& ch = cr.channels[k];
+        extra += std::string(k ? ", " : "") + "{\"channel\": " + common::JsonString(ch.channel) +
+                 ", \"threshold\": " + common::FormatDouble(ch.threshold) +
+                 ", \"level\": " + common::FormatDouble(ch.level) + ", \"method\": " + common::JsonString(ch.method) +
+                 ", \"expected_per_hour\": " + common::FormatDouble(ch.expected_per_hour) + "}";
+      }
+      extra += "]}";
+    }
+    extra += "}";
+  }
+  if (!training_h5.empty()) extra += ",\n  \"training\": " + common::JsonString(training_h5);
+  return extra;
+}
+
 }  // namespace helisim::campaign

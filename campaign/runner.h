@@ -146,6 +146,13 @@ struct CampaignRunSummary {
 /// UsageError for a non-empty out_dir without resume, or a resume against another campaign.
 CampaignRunSummary RunCampaign(const Campaign& campaign, const CampaignRunOptions& options);
 
+/// The session's part of a campaign's summary.json: `"session"` (runs flown now and resumed, wall
+/// time, jobs, ranks), `"calibration"` (per method: hours, runs, target, margin and each channel's
+/// threshold) when calibrated, and `"training"` (the HDF5 export's path) when `training_h5` is not
+/// empty; JSON members without the enclosing braces, for WriteCampaignSummary's `extra_json`.
+std::string SessionSummaryJson(const Campaign& campaign, const CampaignRunSummary& summary, int jobs, int ranks,
+                               const std::string& training_h5);
+
 /// Writes runs.csv from journal.csv: the header and one row per run, sorted by run. Throws
 /// OutputError; ScenarioError if a run is missing.
 void WriteRunsCsv(const Campaign& campaign, const std::string& out_dir);

@@ -51,6 +51,8 @@ class CsvReader {
   bool unterminated() const { return unterminated_; }
   /// Offset in the text of the start of the record Next() returned last.
   size_t record_start() const { return record_start_; }
+  /// The line the reader goes on from (after the last record or skipped line).
+  int next_line() const { return next_line_; }
 
  private:
   void SkipBlankAndComments();

@@ -33,7 +33,8 @@ class LogTable::Parser {
 
   // Parses the complete records of `text` (whose first line is line `first_line`); returns the
   // offset where an incomplete record starts (a quoted field still open at the end of the text,
-  // unless `last`), text.size() when all were complete. *next_line: the line after the last record.
+  // unless `last`), text.size() when all were complete. *next_line: the line of the first byte not
+  // consumed (the incomplete record's, or the one after the last record).
   size_t Feed(std::string_view text, int first_line, bool last, int* next_line) {
     common::CsvReader reader(text, {/*trim=*/true, /*skip_blank_and_comments=*/true}, first_line);
     while (reader.Next(&fields_)) {
@@ -48,7 +49,7 @@ class LogTable::Parser {
       if (reader.raw().size() > kMaxRecordBytes) TooLong(line_no);
       Record(line_no);
     }
-    *next_line = -1;
+    *next_line = reader.next_line();
     return text.size();
   }
 
@@ -140,12 +141,8 @@ LogTable LogTable::ReadCsv(const std::string& path) {
     int next_line = -1;
     const std::size_t used = parser.Feed(std::string_view(buf).substr(0, cut), line, last, &next_line);
     if (last) break;
-    if (used < cut) {
-      if (cut - used > kMaxRecordBytes) parser.TooLong(next_line);
-      line = next_line;
-    } else {
-      line += static_cast<int>(std::count(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(cut), '\n'));
-    }
+    if (cut - used > kMaxRecordBytes) parser.TooLong(next_line);
+    line = next_line;
     buf.erase(0, used);
   }
   parser.Finish();

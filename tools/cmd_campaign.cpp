@@ -239,34 +239,8 @@ int DoCampaign(const CampaignArgs& a) {
   campaign::WriteCampaignTables(c, rep, a.out);
   std::vector<std::string> plots;
   if (c.outputs.plots && !a.no_plots) plots = WriteCampaignPlots(c, rep, a.out);
-  std::string extra = "  \"session\": {\"flown\": " + std::to_string(s.done - s.resumed) +
-                      ", \"resumed\": " + std::to_string(s.resumed) +
-                      ", \"wall_s\": " + common::FormatDouble(s.wall_s) + ", \"jobs\": " + std::to_string(a.jobs) +
-                      ", \"ranks\": " + std::to_string(size) + "}";
-  if (!s.calibration.empty()) {
-    extra += ",\n  \"calibration\": {";
-    for (size_t m = 0; m < s.calibration.size(); ++m) {
-      const auto& cr = s.calibration[m];
-      extra += std::string(m ? ", " : "") + common::JsonString(c.methods[m].name) +
-               ": {\"hours\": " + common::FormatDouble(cr.hours) + ", \"runs\": " + std::to_string(cr.runs) +
-               ", \"false_alarms_per_hour\": " + common::FormatDouble(cr.options.false_alarms_per_hour) +
-               ", \"margin\": " + common::FormatDouble(cr.options.margin) + ", \"channels\": [";
-      for (size_t k = 0; k < cr.channels.size(); ++k) {
-        const auto& ch = cr.channels[k];
-        extra += std::string(k ? ", " : "") + "{\"channel\": " + common::JsonString(ch.channel) +
-                 ", \"threshold\": " + common::FormatDouble(ch.threshold) +
-                 ", \"level\": " + common::FormatDouble(ch.level) + ", \"method\": " + common::JsonString(ch.method) +
-                 ", \"expected_per_hour\": " + common::FormatDouble(ch.expected_per_hour) + "}";
-      }
-      extra += "]}";
-    }
-    extra += "}";
-  }
-  std::string h5;
-  if (!a.training.empty()) {
-    h5 = campaign::BuildTrainingHdf5(c, a.out, a.training);
-    extra += ",\n  \"training\": " + common::JsonString(h5);
-  }
+  const std::string h5 = a.training.empty() ? "" : campaign::BuildTrainingHdf5(c, a.out, a.training);
+  const std::string extra = campaign::SessionSummaryJson(c, s, a.jobs, size, h5);
   campaign::WriteCampaignSummary(c, rep, extra, a.out);
   std::string status;
   for (const auto& [k, v] : rep.status_counts) status += (status.empty() ? "" : ", ") + k + " " + std::to_string(v);

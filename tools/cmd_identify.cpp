@@ -23,6 +23,7 @@
 #include "logs/errors.h"
 #include "logs/log_table.h"
 #include "tools/commands.h"
+#include "tools/log_experiment.h"
 #include "tools/plot.h"
 
 namespace helisim::tools {
@@ -75,20 +76,6 @@ std::vector<int> ParseDecimation(const std::string& spec, const std::vector<std:
     for (std::size_t j = 0; j < outputs.size(); ++j)
       if (outputs[j] == name) d[j] = number(item.substr(colon + 1)), found = true;
     if (!found) throw fdi::OptionError("--decimate: '" + name + "' is not one of --outputs");
-  }
-  return d;
-}
-
-// Keeps every n-th sample from row `phase` (< n) on.
-fdi::Experiment Decimated(const fdi::Experiment& e, int n, Eigen::Index phase = 0) {
-  if (n == 1 && phase == 0) return e;
-  const Eigen::Index cols = e.u.cols() > phase ? (e.u.cols() - phase + n - 1) / n : 0;
-  fdi::Experiment d;
-  d.u.resize(e.u.rows(), cols);
-  d.y.resize(e.y.rows(), cols);
-  for (Eigen::Index k = 0; k < cols; ++k) {
-    d.u.col(k) = e.u.col(phase + k * n);
-    d.y.col(k) = e.y.col(phase + k * n);
   }
   return d;
 }
@@ -169,35 +156,16 @@ struct ValidateArgs {
   int lags = 25;
 };
 
-struct LoadedLog {
-  fdi::Experiment data;
-  Eigen::RowVectorXd t;
-  double dt = 0.0;
-  fdi::SourceRange source;
+struct LoadedLog : LogExperiment {
   std::vector<Hold> holds;  // per output
 };
 
 LoadedLog LoadLog(const std::string& path, const std::vector<std::string>& inputs,
                   const std::vector<std::string>& outputs, std::optional<double> from, std::optional<double> to) {
   const logs::LogTable table = logs::LogTable::ReadCsv(path);
-  // name every missing column at once, with the available ones as a hint
-  std::string missing;
-  for (const auto* list : {&inputs, &outputs})
-    for (const auto& n : *list)
-      if (!table.Has(n)) missing += (missing.empty() ? "'" : ", '") + n + "'";
-  if (!missing.empty()) {
-    std::string avail;
-    for (const auto& n : table.names()) avail += (avail.empty() ? "" : ", ") + n;
-    throw logs::MissingColumnError(path + ": no column " + missing + "; available columns: " + avail);
-  }
-  const logs::RowRange range = table.SelectTime(from, to);
   LoadedLog l;
-  l.dt = table.CheckUniformTime(range);
-  l.data.u = table.Columns(inputs, range);
-  l.data.y = table.Columns(outputs, range);
-  l.t = table.Columns({"t"}, range).row(0);
-  l.source = {path, l.t(0), l.t(l.t.size() - 1)};
-  for (const auto& n : outputs) l.holds.push_back(HoldOf(table, n, range));
+  static_cast<LogExperiment&>(l) = ExperimentOf(table, inputs, outputs, from, to);
+  for (const auto& n : outputs) l.holds.push_back(HoldOf(table, n, l.range));
   return l;
 }
 
@@ -295,9 +263,14 @@ void PrintOrderTable(std::ostream& os, const fdi::StateSpaceModel& m) {
   os << std::setprecision(6) << "  " << s.reason << "\n";
 }
 
-int RunIdentify(const IdentifyArgs& a) {
-  const std::vector<std::string> inputs = logs::SplitNames(a.inputs);
-  const std::vector<std::string> outputs = logs::SplitNames(a.outputs);
+struct Rate {
+  int n = 1;
+  std::vector<Eigen::Index> phase;  // per log
+  std::string reason;
+};
+
+// The identification options the command line asks for (fdi::OptionError for a bad value).
+fdi::IdentifyOptions IdentifyOptionsOf(const IdentifyArgs& a) {
   fdi::IdentifyOptions opt;
   opt.okid.markov_parameters = a.markov;
   if (a.order == "auto") {
@@ -330,44 +303,19 @@ int RunIdentify(const IdentifyArgs& a) {
   opt.okid.order_selection.holdout_fraction = a.holdout;
   opt.okid.order_selection.tolerance = a.order_tolerance;
   opt.offset_window_s = a.offset_window;
-  const std::optional<double> from = a.has_from ? std::optional<double>(a.from) : std::nullopt;
-  const std::optional<double> to = a.has_to ? std::optional<double>(a.to) : std::nullopt;
+  return opt;
+}
 
-  std::vector<LoadedLog> logs;
-  for (const auto& path : a.logs) logs.push_back(LoadLog(path, inputs, outputs, from, to));
-  const double dt = logs.front().dt;
-  for (const auto& l : logs) {
-    if (std::abs(l.dt - dt) > 1e-3 * dt) {
-      std::ostringstream os;
-      os << l.source.file << ": sample period " << l.dt << " s differs from " << logs.front().source.file << " (" << dt
-         << " s); hint: resample the logs to one rate";
-      throw InputError(os.str());
-    }
-  }
-  std::vector<fdi::Experiment> data;
-  std::vector<fdi::SourceRange> sources;
-  long long samples = 0;
-  for (const auto& l : logs) {
-    data.push_back(l.data);
-    sources.push_back(l.source);
-    samples += l.data.u.cols();
-  }
-
-  if (a.method != "okid" && a.method != "arx")
-    throw fdi::OptionError("--method must be 'okid' or 'arx', got '" + a.method + "'");
-  const bool arx = a.method == "arx";
-  // Each output's rate. --decimate auto (the default): a channel that holds its samples (HoldOf) is
-  // identified at its own rate, on its fresh rows only; one model on several outputs runs at the
-  // slowest of their rates. --decimate N or name:N: as given.
-  struct Rate {
-    int n = 1;
-    std::vector<Eigen::Index> phase;  // per log
-    std::string reason;
-  };
+// Each output's rate. --decimate auto (the default): a channel that holds its samples (HoldOf) is
+// identified at its own rate, on its fresh rows only; one model on several outputs runs at the
+// slowest of their rates. --decimate N or name:N: as given.
+// Notes and warnings for the user go to *notes.
+std::vector<Rate> RatesOf(const IdentifyArgs& a, const std::vector<std::string>& outputs,
+                          const std::vector<LoadedLog>& logs, std::vector<std::string>* notes_out) {
+  std::vector<std::string>& notes = *notes_out;
   const bool automatic = a.decimate == "auto";
   const std::vector<int> given = automatic ? std::vector<int>(outputs.size(), 1) : ParseDecimation(a.decimate, outputs);
   std::vector<Rate> rates(outputs.size());
-  std::vector<std::string> notes;
   for (std::size_t j = 0; j < outputs.size(); ++j) {
     const Hold& h0 = logs.front().holds[j];
     for (const auto& l : logs)
@@ -412,14 +360,123 @@ int RunIdentify(const IdentifyArgs& a) {
       one.reason = "one model runs at its slowest output's rate: " + one.reason;
     rates.assign(outputs.size(), one);
   }
+  return rates;
+}
+
+// What was identified: the data, the notes, and each model's order (with the candidates of
+// --order auto) and Hankel singular values.
+void PrintIdentification(std::ostream& os, const IdentifyArgs& a, const std::vector<LoadedLog>& logs,
+                         const std::vector<std::string>& notes, const fdi::Bank& bank,
+                         const std::vector<fdi::OkidResult>& details) {
+  const bool arx = a.method == "arx";
+  long long samples = 0;
+  for (const auto& l : logs) samples += l.data.u.cols();
+  if (arx)
+    os << "helisim identify: ARX by least squares (the observer Markov parameters without the realization), p = "
+       << a.markov;
+  else
+    os << "helisim identify: OKID with " << (a.realization == "era" ? "ERA" : "ERA-DC") << " and the "
+       << a.observer_gain << " observer gain, p = " << a.markov;
+  os << ", " << logs.size() << " experiment(s), " << samples << " samples, dt = " << logs.front().dt << " s\n";
+  for (const auto& l : logs)
+    os << "  log " << l.source.file << ": t = " << l.source.from_s << " .. " << l.source.to_s << " s\n";
+  for (const auto& n : notes) os << "  " << n << "\n";
+  for (std::size_t k = 0; k < bank.models.size(); ++k) {
+    const auto& m = bank.models[k];
+    const auto& d = details[k];
+    const std::string which = a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model");
+    if (m.identification.decimation > 1)
+      os << which << ": identified every " << m.identification.decimation << " rows (dt = " << m.dt
+         << " s) and scored on those rows only, where its outputs are fresh: " << m.identification.rate_reason << "\n";
+    if (arx) {
+      os << which << ": ARX order " << a.markov << " (state dimension " << m.order << "), dt = " << m.dt << " s\n";
+      continue;
+    }
+    os << which << ": order " << m.order << (a.order == "auto" ? " (automatic, held-out prediction error)" : " (given)")
+       << ", dt = " << m.dt << " s, regression rank " << d.observer_markov.regression_rank << " of "
+       << d.observer_markov.regression_size << ", observer |eig| max "
+       << common::FormatSignificant((m.A - m.K * m.C).eigenvalues().cwiseAbs().maxCoeff(), 4) << "\n";
+    if (d.observer_from_riccati)
+      os << "  note: the realized observer gain gave an unstable observer (spectral radius "
+         << d.observer_spectral_radius
+         << "; typical of nearly noise-free data); K is a stabilizing Kalman predictor "
+            "gain of the identified (A, C) instead\n";
+    if (!m.identification.order_selection.candidates.empty()) PrintOrderTable(os, m);
+    os << "  Hankel singular values:";
+    for (Eigen::Index i = 0; i < std::min<Eigen::Index>(m.hankel_singular_values.size(), m.order + 4); ++i)
+      os << (i == m.order ? " |" : "") << " " << common::FormatSignificant(m.hankel_singular_values(i), 4);
+    os << "\n";
+  }
+}
+
+// A model that predicts its own identification data worse than their mean is not a model of them:
+// an IdentificationError, unless --keep-poor-fit (then a warning).
+void CheckFitOnOwnData(const IdentifyArgs& a, const std::vector<const fdi::StateSpaceModel*>& ptrs) {
+  std::string poor;
+  for (const auto* m : ptrs)
+    for (std::size_t i = 0; i < m->outputs.size(); ++i)
+      if (!(m->fit[i].one_step_vaf >= 0.0)) poor += (poor.empty() ? "" : ", ") + m->outputs[i];  // NaN too
+  if (!poor.empty()) {
+    const std::string what =
+        "the one-step VAF is below 0 (or undefined) on the identification data itself for " + poor +
+        ": the model predicts its own data worse than their mean. Try more or longer logs, a smaller --markov, the "
+        "inputs that actually drive " +
+        (poor.find(',') == std::string::npos ? "this output" : "these outputs") + ", or a given --order" +
+        (a.observer_gain == "separate" ? ", or the combined observer gain (--observer-gain combined, the default)"
+                                       : "");
+    if (!a.keep_poor_fit)
+      throw fdi::IdentificationError(what + "; nothing was written (--keep-poor-fit writes it anyway)");
+    std::cerr << "helisim identify: warning: " << what << " (written because of --keep-poor-fit).\n";
+  }
+}
+
+// --plots DIR: the Hankel singular values and each model's one-step prediction on the first log.
+void WriteIdentifyPlots(std::ostream& os, const IdentifyArgs& a, const std::vector<LoadedLog>& logs,
+                        const std::vector<Rate>& rates, const fdi::Bank& bank) {
+  EnsureDir(a.plots);
+  plot::Figure f;
+  f.title = "Hankel singular values";
+  for (const auto& m : bank.models)
+    f.panels.push_back(HankelPanel(m, a.per_output ? "output " + m.outputs[0] : "model"));
+  const std::string hpath = a.plots + "/hankel_singular_values.png";
+  plot::SavePng(f, hpath);
+  os << "wrote " << hpath << "\n";
+  for (const auto& m : bank.models) {
+    const std::string p = a.plots + "/identification_fit" + (a.per_output ? "_" + SafeName(m.outputs[0]) : "") + ".png";
+    fdi::Experiment e0{logs.front().data.u,
+                       a.per_output
+                           ? Eigen::MatrixXd(logs.front().data.y.row(static_cast<Eigen::Index>(&m - &bank.models[0])))
+                           : logs.front().data.y};
+    const Rate& r = rates[a.per_output ? static_cast<std::size_t>(&m - &bank.models[0]) : 0];
+    Eigen::RowVectorXd t0(Decimated({logs.front().t, logs.front().t}, r.n, r.phase[0]).u);
+    SavePredictionPlot(m, Decimated(e0, r.n, r.phase[0]), t0, "one-step prediction on " + logs.front().source.file, p);
+    os << "wrote " << p << "\n";
+  }
+}
+
+int RunIdentify(const IdentifyArgs& a) {
+  const std::vector<std::string> inputs = logs::SplitNames(a.inputs);
+  const std::vector<std::string> outputs = logs::SplitNames(a.outputs);
+  const fdi::IdentifyOptions opt = IdentifyOptionsOf(a);
+  const std::optional<double> from = a.has_from ? std::optional<double>(a.from) : std::nullopt;
+  const std::optional<double> to = a.has_to ? std::optional<double>(a.to) : std::nullopt;
+
+  std::vector<LoadedLog> logs;
+  for (const auto& path : a.logs) logs.push_back(LoadLog(path, inputs, outputs, from, to));
+  const double dt = logs.front().dt;
+  for (const auto& l : logs) CheckSameSamplePeriod(logs.front(), l);
+  std::vector<fdi::SourceRange> sources;
+  for (const auto& l : logs) sources.push_back(l.source);
+
+  if (a.method != "okid" && a.method != "arx")
+    throw fdi::OptionError("--method must be 'okid' or 'arx', got '" + a.method + "'");
+  const bool arx = a.method == "arx";
+  std::vector<std::string> notes;
+  std::vector<Rate> rates = RatesOf(a, outputs, logs, &notes);
   auto experiments = [&](const Rate& rate, const std::vector<Eigen::Index>& rows) {
     std::vector<fdi::Experiment> out;
-    for (std::size_t l = 0; l < data.size(); ++l) {
-      const fdi::Experiment& e = data[l];
-      fdi::Experiment sub{e.u, Eigen::MatrixXd(static_cast<Eigen::Index>(rows.size()), e.y.cols())};
-      for (std::size_t i = 0; i < rows.size(); ++i) sub.y.row(static_cast<Eigen::Index>(i)) = e.y.row(rows[i]);
-      out.push_back(Decimated(sub, rate.n, rate.phase[l]));
-    }
+    for (std::size_t l = 0; l < logs.size(); ++l)
+      out.push_back(Decimated(OutputRows(logs[l].data, rows), rate.n, rate.phase[l]));
     return out;
   };
   fdi::Bank bank;
@@ -451,91 +508,19 @@ int RunIdentify(const IdentifyArgs& a) {
   }
 
   std::ostream& os = std::cout;
-  if (arx)
-    os << "helisim identify: ARX by least squares (the observer Markov parameters without the realization), p = "
-       << a.markov;
-  else
-    os << "helisim identify: OKID with " << (a.realization == "era" ? "ERA" : "ERA-DC") << " and the "
-       << a.observer_gain << " observer gain, p = " << a.markov;
-  os << ", " << logs.size() << " experiment(s), " << samples << " samples, dt = " << dt << " s\n";
-  for (const auto& s : sources) os << "  log " << s.file << ": t = " << s.from_s << " .. " << s.to_s << " s\n";
-  for (const auto& n : notes) os << "  " << n << "\n";
-  for (std::size_t k = 0; k < bank.models.size(); ++k) {
-    const auto& m = bank.models[k];
-    const auto& d = details[k];
-    const std::string which = a.per_output ? "model for output '" + m.outputs[0] + "'" : std::string("model");
-    if (m.identification.decimation > 1)
-      os << which << ": identified every " << m.identification.decimation << " rows (dt = " << m.dt
-         << " s) and scored on those rows only, where its outputs are fresh: " << m.identification.rate_reason << "\n";
-    if (arx) {
-      os << which << ": ARX order " << a.markov << " (state dimension " << m.order << "), dt = " << m.dt << " s\n";
-      continue;
-    }
-    os << which << ": order " << m.order << (a.order == "auto" ? " (automatic, held-out prediction error)" : " (given)")
-       << ", dt = " << m.dt << " s, regression rank " << d.observer_markov.regression_rank << " of "
-       << d.observer_markov.regression_size << ", observer |eig| max "
-       << common::FormatSignificant((m.A - m.K * m.C).eigenvalues().cwiseAbs().maxCoeff(), 4) << "\n";
-    if (d.observer_from_riccati)
-      os << "  note: the realized observer gain gave an unstable observer (spectral radius "
-         << d.observer_spectral_radius
-         << "; typical of nearly noise-free data); K is a stabilizing Kalman predictor "
-            "gain of the identified (A, C) instead\n";
-    if (!m.identification.order_selection.candidates.empty()) PrintOrderTable(os, m);
-    os << "  Hankel singular values:";
-    for (Eigen::Index i = 0; i < std::min<Eigen::Index>(m.hankel_singular_values.size(), m.order + 4); ++i)
-      os << (i == m.order ? " |" : "") << " " << common::FormatSignificant(m.hankel_singular_values(i), 4);
-    os << "\n";
-  }
+  PrintIdentification(os, a, logs, notes, bank, details);
   std::vector<const fdi::StateSpaceModel*> ptrs;
   for (const auto& m : bank.models) ptrs.push_back(&m);
   os << "fit on the identification data:\n";
   PrintFitTable(os, ptrs);
-  // a model that predicts its own identification data worse than their mean is not a model of them
-  std::string poor;
-  for (const auto* m : ptrs)
-    for (std::size_t i = 0; i < m->outputs.size(); ++i)
-      if (!(m->fit[i].one_step_vaf >= 0.0)) poor += (poor.empty() ? "" : ", ") + m->outputs[i];  // NaN too
-  if (!poor.empty()) {
-    const std::string what =
-        "the one-step VAF is below 0 (or undefined) on the identification data itself for " + poor +
-        ": the model predicts its own data worse than their mean. Try more or longer logs, a smaller --markov, the "
-        "inputs that actually drive " +
-        (poor.find(',') == std::string::npos ? "this output" : "these outputs") + ", or a given --order" +
-        (a.observer_gain == "separate" ? ", or the combined observer gain (--observer-gain combined, the default)"
-                                       : "");
-    if (!a.keep_poor_fit)
-      throw fdi::IdentificationError(what + "; nothing was written (--keep-poor-fit writes it anyway)");
-    std::cerr << "helisim identify: warning: " << what << " (written because of --keep-poor-fit).\n";
-  }
+  CheckFitOnOwnData(a, ptrs);
   if (a.per_output)
     fdi::WriteBankFile(bank, a.out);
   else
     fdi::WriteModelFile(bank.models[0], a.out);
   os << "wrote " << (a.per_output ? "bank" : "model") << " " << a.out << "\n";
 
-  if (!a.plots.empty()) {
-    EnsureDir(a.plots);
-    plot::Figure f;
-    f.title = "Hankel singular values";
-    for (const auto& m : bank.models)
-      f.panels.push_back(HankelPanel(m, a.per_output ? "output " + m.outputs[0] : "model"));
-    const std::string hpath = a.plots + "/hankel_singular_values.png";
-    plot::SavePng(f, hpath);
-    os << "wrote " << hpath << "\n";
-    for (const auto& m : bank.models) {
-      const std::string p =
-          a.plots + "/identification_fit" + (a.per_output ? "_" + SafeName(m.outputs[0]) : "") + ".png";
-      fdi::Experiment e0{logs.front().data.u,
-                         a.per_output
-                             ? Eigen::MatrixXd(logs.front().data.y.row(static_cast<Eigen::Index>(&m - &bank.models[0])))
-                             : logs.front().data.y};
-      const Rate& r = rates[a.per_output ? static_cast<std::size_t>(&m - &bank.models[0]) : 0];
-      Eigen::RowVectorXd t0(Decimated({logs.front().t, logs.front().t}, r.n, r.phase[0]).u);
-      SavePredictionPlot(m, Decimated(e0, r.n, r.phase[0]), t0, "one-step prediction on " + logs.front().source.file,
-                         p);
-      os << "wrote " << p << "\n";
-    }
-  }
+  if (!a.plots.empty()) WriteIdentifyPlots(os, a, logs, rates, bank);
   return 0;
 }
 

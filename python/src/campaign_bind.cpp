@@ -8,7 +8,6 @@
 #include "campaign/report.h"
 #include "campaign/runner.h"
 #include "common/file.h"
-#include "common/format.h"
 #include "python/src/bindings.h"
 #include "python/src/training_data.h"
 #include "sim/errors.h"
@@ -42,36 +41,6 @@ py::list CampaignRuns(const std::string& path) {
     out.append(d);
   }
   return out;
-}
-
-std::string SessionJson(const campaign::Campaign& c, const campaign::CampaignRunSummary& s, int jobs,
-                        const std::string& h5) {
-  // the same figures as `helisim campaign` writes into summary.json (one process, no MPI ranks)
-  std::string extra = "  \"session\": {\"flown\": " + std::to_string(s.done - s.resumed) +
-                      ", \"resumed\": " + std::to_string(s.resumed) +
-                      ", \"wall_s\": " + common::FormatDouble(s.wall_s) + ", \"jobs\": " + std::to_string(jobs) +
-                      ", \"ranks\": 1}";
-  if (!s.calibration.empty()) {
-    extra += ",\n  \"calibration\": {";
-    for (size_t m = 0; m < s.calibration.size(); ++m) {
-      const auto& cr = s.calibration[m];
-      extra += std::string(m ? ", " : "") + common::JsonString(c.methods[m].name) +
-               ": {\"hours\": " + common::FormatDouble(cr.hours) + ", \"runs\": " + std::to_string(cr.runs) +
-               ", \"false_alarms_per_hour\": " + common::FormatDouble(cr.options.false_alarms_per_hour) +
-               ", \"margin\": " + common::FormatDouble(cr.options.margin) + ", \"channels\": [";
-      for (size_t k = 0; k < cr.channels.size(); ++k) {
-        const auto& ch = cr.channels[k];
-        extra += std::string(k ? ", " : "") + "{\"channel\": " + common::JsonString(ch.channel) +
-                 ", \"threshold\": " + common::FormatDouble(ch.threshold) +
-                 ", \"level\": " + common::FormatDouble(ch.level) + ", \"method\": " + common::JsonString(ch.method) +
-                 ", \"expected_per_hour\": " + common::FormatDouble(ch.expected_per_hour) + "}";
-      }
-      extra += "]}";
-    }
-    extra += "}";
-  }
-  if (!h5.empty()) extra += ",\n  \"training\": " + common::JsonString(h5);
-  return extra;
 }
 
 py::dict RunCampaign(const std::string& path, const std::string& out, int jobs, bool resume,
@@ -120,7 +89,7 @@ py::dict RunCampaign(const std::string& path, const std::string& out, int jobs, 
       campaign::WriteCampaignTables(c, rep, out);
       if (plots && c.outputs.plots) tools::WriteCampaignPlots(c, rep, out);
       if (training) h5 = campaign::BuildTrainingHdf5(c, out, *training);
-      campaign::WriteCampaignSummary(c, rep, SessionJson(c, s, jobs, h5), out);
+      campaign::WriteCampaignSummary(c, rep, campaign::SessionSummaryJson(c, s, jobs, /*ranks=*/1, h5), out);
       summary_text = common::ReadWholeFile(out + "/summary.json");
     }
   }

@@ -19,6 +19,7 @@
 #include "logs/log_table.h"
 #include "python/src/bindings.h"
 #include "sim/fdi_config.h"
+#include "tools/log_experiment.h"
 
 namespace helisim::python {
 
@@ -53,33 +54,6 @@ py::list SourceList(const fdi::StateSpaceModel& m) {
 
 // ---- identify: the logic of `helisim identify` on files or on arrays ----
 
-struct LoadedLog {
-  fdi::Experiment data;
-  double dt = 0.0;
-  fdi::SourceRange source;
-};
-
-LoadedLog FromTable(const logs::LogTable& table, const std::vector<std::string>& inputs,
-                    const std::vector<std::string>& outputs, std::optional<double> from, std::optional<double> to) {
-  std::string missing;
-  for (const auto* list : {&inputs, &outputs})
-    for (const auto& n : *list)
-      if (!table.Has(n)) missing += (missing.empty() ? "'" : ", '") + n + "'";
-  if (!missing.empty()) {
-    std::string avail;
-    for (const auto& n : table.names()) avail += (avail.empty() ? "" : ", ") + n;
-    throw logs::MissingColumnError(table.origin() + ": no column " + missing + "; available columns: " + avail);
-  }
-  const logs::RowRange range = table.SelectTime(from, to);
-  LoadedLog l;
-  l.dt = table.CheckUniformTime(range);
-  l.data.u = table.Columns(inputs, range);
-  l.data.y = table.Columns(outputs, range);
-  const Eigen::MatrixXd t = table.Columns({"t"}, range);
-  l.source = {table.origin(), t(0, 0), t(0, t.cols() - 1)};
-  return l;
-}
-
 // Arrays become the CSV text a log of them would be (shortest round-trip numbers, so the values
 // are the same doubles), read by the same reader as a file: the same checks and messages.
 logs::LogTable TableOfArrays(const std::string& origin, const std::vector<std::string>& names,
@@ -100,19 +74,6 @@ logs::LogTable TableOfArrays(const std::string& origin, const std::vector<std::s
     text += '\n';
   }
   return logs::LogTable::ParseCsv(text, origin);
-}
-
-fdi::Experiment Decimated(const fdi::Experiment& e, int n) {
-  if (n == 1) return e;
-  const Eigen::Index cols = (e.u.cols() + n - 1) / n;
-  fdi::Experiment d;
-  d.u.resize(e.u.rows(), cols);
-  d.y.resize(e.y.rows(), cols);
-  for (Eigen::Index k = 0; k < cols; ++k) {
-    d.u.col(k) = e.u.col(k * n);
-    d.y.col(k) = e.y.col(k * n);
-  }
-  return d;
 }
 
 /// One log: a path, or (origin, names, columns) of arrays.
@@ -149,23 +110,17 @@ py::object Identify(const std::vector<LogSource>& sources, const std::vector<std
   fdi::Bank bank;
   {
     py::gil_scoped_release release;
-    std::vector<LoadedLog> logs;
+    std::vector<tools::LogExperiment> logs;
     for (const auto& s : sources) {
       if (const auto* path = std::get_if<std::string>(&s)) {
-        logs.push_back(FromTable(logs::LogTable::ReadCsv(*path), inputs, outputs, from, to));
+        logs.push_back(tools::ExperimentOf(logs::LogTable::ReadCsv(*path), inputs, outputs, from, to));
       } else {
         const auto& [origin, names, columns] = std::get<1>(s);
-        logs.push_back(FromTable(TableOfArrays(origin, names, columns), inputs, outputs, from, to));
+        logs.push_back(tools::ExperimentOf(TableOfArrays(origin, names, columns), inputs, outputs, from, to));
       }
     }
     const double dt = logs.front().dt;
-    for (const auto& l : logs)
-      if (std::abs(l.dt - dt) > 1e-3 * dt) {
-        std::ostringstream os;
-        os << l.source.file << ": sample period " << l.dt << " s differs from " << logs.front().source.file << " ("
-           << dt << " s); hint: resample the logs to one rate";
-        throw fdi::InputError(os.str());
-      }
+    for (const auto& l : logs) tools::CheckSameSamplePeriod(logs.front(), l);
     std::vector<fdi::Experiment> data;
     std::vector<fdi::SourceRange> ranges;
     for (const auto& l : logs) {
@@ -174,11 +129,7 @@ py::object Identify(const std::vector<LogSource>& sources, const std::vector<std
     }
     auto experiments = [&](int n, const std::vector<Eigen::Index>& rows) {
       std::vector<fdi::Experiment> out;
-      for (const auto& e : data) {
-        fdi::Experiment sub{e.u, Eigen::MatrixXd(static_cast<Eigen::Index>(rows.size()), e.y.cols())};
-        for (size_t i = 0; i < rows.size(); ++i) sub.y.row(static_cast<Eigen::Index>(i)) = e.y.row(rows[i]);
-        out.push_back(Decimated(sub, n));
-      }
+      for (const auto& e : data) out.push_back(tools::Decimated(tools::OutputRows(e, rows), n));
       return out;
     };
     if (per_output) {

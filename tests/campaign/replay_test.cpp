@@ -26,6 +26,33 @@ using sim::test_util::Load;
 using sim::test_util::ScenarioText;
 using sim::test_util::TempPath;
 
+// Flies `clean` into a log, then runs `with`'s bank and monitor on it offline with `with`'s faults
+// injected (as `helisim fdi --inject` does).
+LogFdiResult OfflineOnTheCleanLog(const Scenario& with, const Scenario& clean, const std::string& name) {
+  const std::string csv = TempPath(name + ".csv");
+  {
+    CsvLogWriter w(csv);
+    RunOptions o;
+    o.log = &w;
+    EXPECT_EQ(sim::Run(clean, o).status, RunStatus::kCompleted);
+  }
+  const logs::LogTable table = logs::LogTable::ReadCsv(csv);
+  std::filesystem::remove(csv);
+  LogFdiOptions lo;
+  lo.inject = with.faults;
+  lo.seed = with.seed;
+  return RunFdiOnLog(table, with.fdi.bank, with.fdi.monitor, lo);
+}
+
+// The FDI events as comparable lines: "t kind channel detail".
+std::vector<std::string> FdiEventLines(const std::vector<sim::RunEvent>& events) {
+  std::vector<std::string> out;
+  for (const auto& e : events)
+    if (e.kind.rfind("fdi_", 0) == 0)
+      out.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
+  return out;
+}
+
 // helisim fdi's path: the same faults injected offline into the recorded fault-free log give the
 // loop's detections to the tick (navigation on the truth, so the loop does not react to them).
 TEST(Replay, OfflineInjectionEqualsTheLoopToTheTick) {
@@ -38,19 +65,7 @@ TEST(Replay, OfflineInjectionEqualsTheLoopToTheTick) {
   const RunResult loop = sim::Run(with, RunOptions{});
   ASSERT_EQ(loop.status, RunStatus::kCompleted);
 
-  const Scenario clean = Load(ScenarioText("", 23), "offline_clean");
-  const std::string csv = TempPath("offline_clean.csv");
-  {
-    CsvLogWriter w(csv);
-    RunOptions o;
-    o.log = &w;
-    ASSERT_EQ(sim::Run(clean, o).status, RunStatus::kCompleted);
-  }
-  const logs::LogTable table = logs::LogTable::ReadCsv(csv);
-  LogFdiOptions lo;
-  lo.inject = with.faults;
-  lo.seed = with.seed;
-  const LogFdiResult off = RunFdiOnLog(table, with.fdi.bank, with.fdi.monitor, lo);
+  const LogFdiResult off = OfflineOnTheCleanLog(with, Load(ScenarioText("", 23), "offline_clean"), "offline_clean");
   ASSERT_EQ(off.faults.size(), loop.faults.size());
   int detected = 0;
   for (size_t i = 0; i < off.faults.size(); ++i) {
@@ -61,15 +76,7 @@ TEST(Replay, OfflineInjectionEqualsTheLoopToTheTick) {
     detected += loop.faults[i].detected;
   }
   EXPECT_GE(detected, 3) << "the comparison must involve real detections";
-  std::vector<std::string> a, b;
-  for (const auto& e : loop.events)
-    if (e.kind.rfind("fdi_", 0) == 0)
-      a.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
-  for (const auto& e : off.events)
-    if (e.kind.rfind("fdi_", 0) == 0)
-      b.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
-  EXPECT_EQ(a, b);
-  std::filesystem::remove(csv);
+  EXPECT_EQ(FdiEventLines(loop.events), FdiEventLines(off.events));
 }
 
 // The same with the kinematic parity residuals (fdi.kinematic): their extra outputs (the GPS
@@ -96,19 +103,7 @@ TEST(Replay, KinematicResidualsOfflineEqualTheLoopToTheTick) {
   const Scenario with = load(faults, "offline_kin_with");
   const RunResult loop = sim::Run(with, RunOptions{});
   ASSERT_EQ(loop.status, RunStatus::kCompleted);
-  const Scenario clean = load("", "offline_kin_clean");
-  const std::string csv = TempPath("offline_kin_clean.csv");
-  {
-    CsvLogWriter w(csv);
-    RunOptions o;
-    o.log = &w;
-    ASSERT_EQ(sim::Run(clean, o).status, RunStatus::kCompleted);
-  }
-  const logs::LogTable table = logs::LogTable::ReadCsv(csv);
-  LogFdiOptions lo;
-  lo.inject = with.faults;
-  lo.seed = with.seed;
-  const LogFdiResult off = RunFdiOnLog(table, with.fdi.bank, with.fdi.monitor, lo);
+  const LogFdiResult off = OfflineOnTheCleanLog(with, load("", "offline_kin_clean"), "offline_kin_clean");
   ASSERT_EQ(off.faults.size(), loop.faults.size());
   int by_kin = 0;
   for (size_t i = 0; i < off.faults.size(); ++i) {
@@ -117,18 +112,9 @@ TEST(Replay, KinematicResidualsOfflineEqualTheLoopToTheTick) {
     EXPECT_EQ(off.faults[i].detected_by, loop.faults[i].detected_by);
     EXPECT_EQ(off.faults[i].detection_time_s, loop.faults[i].detection_time_s);
   }
-  std::vector<std::string> a, b;
-  for (const auto& e : loop.events)
-    if (e.kind.rfind("fdi_", 0) == 0) {
-      a.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
-      by_kin += e.kind == "fdi_alarm" && e.channel.find(".kin") != std::string::npos;
-    }
-  for (const auto& e : off.events)
-    if (e.kind.rfind("fdi_", 0) == 0)
-      b.push_back(common::FormatDouble(e.t) + " " + e.kind + " " + e.channel + " " + e.detail);
-  EXPECT_EQ(a, b);
+  for (const auto& e : loop.events) by_kin += e.kind == "fdi_alarm" && e.channel.find(".kin") != std::string::npos;
+  EXPECT_EQ(FdiEventLines(loop.events), FdiEventLines(off.events));
   EXPECT_GE(by_kin, 2) << "the comparison must involve kinematic detections";
-  std::filesystem::remove(csv);
 }
 
 // An alarm standing since before a fault's onset (here mag_x, its threshold set so low that it

@@ -20,8 +20,11 @@
 namespace helisim::tools {
 namespace {
 
+using test_util::CsvRows;
 using test_util::Sh;
 using test_util::Slurp;
+using test_util::Spawn;
+using test_util::WaitForJournalRuns;
 
 const char* kCampaign =
     "format_version: 1\nname: cli\nscenario: base.yaml\nseed: 3\nduration: 4\n"
@@ -62,16 +65,10 @@ campaign::test_util::Scratch* CampaignCli::scratch_ = nullptr;
 std::string CampaignCli::file_, CampaignCli::ref_, CampaignCli::ref_out_;
 bool CampaignCli::ref_ok_ = false;
 
-long Rows(const std::string& csv) {
-  long n = 0;
-  for (char ch : csv) n += ch == '\n';
-  return n - 1;
-}
-
 TEST_F(CampaignCli, CompletesWithAFailingRunAndWritesItsOutputs) {
   ASSERT_TRUE(ref_ok_) << ref_out_;
   // 3 fault-free + 2 channels x 2 cells x 2 runs
-  EXPECT_EQ(Rows(ref_), 11);
+  EXPECT_EQ(CsvRows(ref_), 11);
   // run 5 has the 900 kg helicopter: recorded with its reason, the others completed
   const campaign::Campaign c = campaign::LoadCampaign(file_);
   std::istringstream in(ref_);
@@ -115,22 +112,9 @@ TEST_F(CampaignCli, SameRunsCsvWithTwoJobsAndTwoRanks) {
 TEST_F(CampaignCli, ResumeAfterKill9FinishesWithNothingLostOrTwice) {
   ASSERT_TRUE(ref_ok_) << ref_out_;
   const std::string out = scratch_->Path("killed");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execl(HELISIM_BINARY, HELISIM_BINARY, "campaign", file_.c_str(), "--out", out.c_str(), "--jobs", "1", "--no-plots",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = Spawn({HELISIM_BINARY, "campaign", file_, "--out", out, "--jobs", "1", "--no-plots"});
   // wait for some rows in the journal, then kill -9
-  const auto t0 = std::chrono::steady_clock::now();
-  long rows = 0;
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
-    rows = Rows(Slurp(out + "/journal.csv")) - 1;  // minus the fingerprint line
-    if (rows >= 4) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  const long rows = WaitForJournalRuns(out, 4);
   kill(pid, SIGKILL);
   int st = 0;
   waitpid(pid, &st, 0);
@@ -156,21 +140,8 @@ TEST_F(CampaignCli, SigtermStopsResumablyAndResumeFinishesTheSame) {
   ASSERT_TRUE(ref_ok_) << ref_out_;
   const std::string out = scratch_->Path("sigterm");
   const std::string err = scratch_->Path("sigterm.stderr");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    freopen("/dev/null", "w", stdout);
-    freopen(err.c_str(), "w", stderr);
-    execl(HELISIM_BINARY, HELISIM_BINARY, "campaign", file_.c_str(), "--out", out.c_str(), "--jobs", "2", "--no-plots",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  long rows = 0;
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
-    rows = Rows(Slurp(out + "/journal.csv")) - 1;
-    if (rows >= 3) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  const pid_t pid = Spawn({HELISIM_BINARY, "campaign", file_, "--out", out, "--jobs", "2", "--no-plots"}, err);
+  const long rows = WaitForJournalRuns(out, 3);
   kill(pid, SIGTERM);
   int st = 0;
   waitpid(pid, &st, 0);
@@ -197,23 +168,11 @@ TEST_F(CampaignCli, SigtermToMpirunStopsResumably) {
   const auto ref = Sh("campaign " + file + " --out " + scratch_->Path("long_ref") + " --jobs 2 --no-plots");
   ASSERT_EQ(ref.code, 0) << ref.out;
   const std::string out = scratch_->Path("mpi_sigterm");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
-    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-    execlp("mpirun", "mpirun", "--oversubscribe", "-np", "2", HELISIM_BINARY, "campaign", file.c_str(), "--out",
-           out.c_str(), "--no-plots", "--quiet", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  long rows = 0;
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
-    rows = Rows(Slurp(out + "/journal.csv")) - 1;
-    if (rows >= 1) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  // env execs mpirun in its own process: the pid is mpirun's
+  const pid_t pid =
+      Spawn({"env", "OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1", "mpirun", "--oversubscribe", "-np",
+             "2", HELISIM_BINARY, "campaign", file, "--out", out, "--no-plots", "--quiet"});
+  const long rows = WaitForJournalRuns(out, 1);
   kill(pid, SIGTERM);
   int st = 0;
   waitpid(pid, &st, 0);

@@ -124,24 +124,24 @@ TEST_F(Cli, CrashIsAnOutcomeWithExitCode0) {
   EXPECT_NE(Slurp(dir_ / "o" / "events.csv").find("touchdown"), std::string::npos);
 }
 
-TEST_F(Cli, CtrlCEndsTheRunWithWhatWasFlownAndStatusInterrupted) {
-  fs::create_directories(dir_);
-  const std::string out = (dir_ / "o").string();
+// Flies the default scenario in the background, sends `signal` (kill's name for it) after 1.5 s, and
+// checks the exit code, the status and that the log holds what was flown, in whole rows only.
+static void ExpectSignalEndsTheRunInterrupted(const fs::path& dir, const std::string& signal, int exit_code) {
+  fs::create_directories(dir);
+  const std::string out = (dir / "o").string();
   // a background job of a non-interactive shell starts with SIGINT ignored; helisim installs its own
-  const std::string cmd =
-      "sh -c '" + std::string(HELISIM_BINARY) + " run " + kDefault + " --out " + out +
-      " --duration 100000 --no-plots > /dev/null 2>&1 & pid=$!; sleep 1.5; kill -INT $pid; wait $pid; "
-      "echo rc=$?'";
+  const std::string cmd = "sh -c '" + std::string(HELISIM_BINARY) + " run " + kDefault + " --out " + out +
+                          " --duration 100000 --no-plots > /dev/null 2>&1 & pid=$!; sleep 1.5; kill -" + signal +
+                          " $pid; wait $pid; echo rc=$?'";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   char buf[256] = {0};
   std::string text;
   while (fgets(buf, sizeof(buf), p)) text += buf;
   pclose(p);
-  EXPECT_NE(text.find("rc=130"), std::string::npos) << text;
+  EXPECT_NE(text.find("rc=" + std::to_string(exit_code)), std::string::npos) << text;
   const std::string summary = Slurp(fs::path(out) / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
-  // the log holds what was flown, complete rows only
   std::ifstream log(fs::path(out) / "log.csv");
   std::string line, last;
   size_t rows = 0;
@@ -153,31 +153,11 @@ TEST_F(Cli, CtrlCEndsTheRunWithWhatWasFlownAndStatusInterrupted) {
   EXPECT_EQ(std::count(last.begin(), last.end(), ','), 53) << last;
 }
 
+TEST_F(Cli, CtrlCEndsTheRunWithWhatWasFlownAndStatusInterrupted) {
+  ExpectSignalEndsTheRunInterrupted(dir_, "INT", 130);
+}
+
+// the scheduler's notice (Slurm, systemd) before SIGKILL
 TEST_F(Cli, SigtermEndsTheRunLikeCtrlCWithExitCode143) {
-  fs::create_directories(dir_);
-  const std::string out = (dir_ / "term").string();
-  // the scheduler's notice (Slurm, systemd) before SIGKILL
-  const std::string cmd =
-      "sh -c '" + std::string(HELISIM_BINARY) + " run " + kDefault + " --out " + out +
-      " --duration 100000 --no-plots > /dev/null 2>&1 & pid=$!; sleep 1.5; kill -TERM $pid; wait $pid; "
-      "echo rc=$?'";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  char buf[256] = {0};
-  std::string text;
-  while (fgets(buf, sizeof(buf), p)) text += buf;
-  pclose(p);
-  EXPECT_NE(text.find("rc=143"), std::string::npos) << text;
-  const std::string summary = Slurp(fs::path(out) / "summary.json");
-  EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
-  // the log holds what was flown, complete rows only
-  std::ifstream log(fs::path(out) / "log.csv");
-  std::string line, last;
-  size_t rows = 0;
-  while (std::getline(log, line)) {
-    ++rows;
-    last = line;
-  }
-  EXPECT_GT(rows, 100u);
-  EXPECT_EQ(std::count(last.begin(), last.end(), ','), 53) << last;
+  ExpectSignalEndsTheRunInterrupted(dir_ / "term", "TERM", 143);
 }

@@ -93,12 +93,6 @@ const std::string kFaults =
     "  runs_per_cell: 3\n";
 const std::string kCalibration = "{false_alarms_per_hour: 1, margin: 1.2}";
 
-long Rows(const std::string& csv) {
-  long n = 0;
-  for (char ch : csv) n += ch == '\n';
-  return n - 1;
-}
-
 std::vector<campaign::RunRecord> Records(const std::string& file, const std::string& csv) {
   const campaign::Campaign c = campaign::LoadCampaign(file);
   std::istringstream in(csv);
@@ -127,7 +121,7 @@ bool LogCampaignCli::ref_ok_ = false;
 TEST_F(LogCampaignCli, WritesTheOutputsOfACampaign) {
   ASSERT_TRUE(ref_ok_) << ref_out_;
   // 2 fault-free (the test windows) + 2 channels x 2 cells x 3 + 1 labelled event
-  EXPECT_EQ(Rows(ref_), 15);
+  EXPECT_EQ(test_util::CsvRows(ref_), 15);
   for (const char* f :
        {"tables.md", "tables.csv", "summary.json", "campaign.resolved.yaml", "roc.csv", "detection_probability.csv",
         "false_alarm_rate.csv", "detection_times.csv", "calibration_default.txt", "bank.yaml"})
@@ -235,21 +229,8 @@ TEST(LogCampaignResume, ResumeAfterKill9FinishesWithNothingLostOrTwice) {
   const auto ref = Sh("campaign " + file + " --out " + Dir() + "/long_ref --jobs 2 --no-plots");
   ASSERT_EQ(ref.code, 0) << ref.out;
   const std::string out = Dir() + "/killed";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execl(HELISIM_BINARY, HELISIM_BINARY, "campaign", file.c_str(), "--out", out.c_str(), "--jobs", "1", "--no-plots",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  long rows = 0;
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
-    rows = Rows(Slurp(out + "/journal.csv")) - 1;
-    if (rows >= 10) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  const pid_t pid = test_util::Spawn({HELISIM_BINARY, "campaign", file, "--out", out, "--jobs", "1", "--no-plots"});
+  const long rows = test_util::WaitForJournalRuns(out, 10);
   kill(pid, SIGKILL);
   int st = 0;
   waitpid(pid, &st, 0);
@@ -264,7 +245,7 @@ TEST(LogCampaignResume, ResumeAfterKill9FinishesWithNothingLostOrTwice) {
   int n = 0;
   while (std::getline(j, line))
     if (++n > 2) EXPECT_TRUE(seen.insert(std::stol(line)).second) << "twice: " << line;
-  EXPECT_EQ(static_cast<long>(seen.size()), Rows(Slurp(Dir() + "/long_ref/runs.csv")));
+  EXPECT_EQ(static_cast<long>(seen.size()), test_util::CsvRows(Slurp(Dir() + "/long_ref/runs.csv")));
 }
 
 // Bad windows: exit 2, the campaign file's line and the key.

@@ -109,15 +109,9 @@ TEST(WholeOrAbsent, RunKilledAtAnyPointLeavesOnlyWholeFiles) {
                                          {true, 400}, {true, 800}, {false, 600000}};
   for (size_t i = 0; i < points.size(); ++i) {
     const fs::path dir = root / ("k" + std::to_string(i));
-    const pid_t pid = fork();
+    const pid_t pid = helisim::tools::test_util::Spawn(
+        {HELISIM_BINARY, "run", scenario, "--out", dir.string(), "--duration", "60", "--no-plots"});
     ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      freopen("/dev/null", "w", stdout);
-      freopen("/dev/null", "w", stderr);
-      execl(HELISIM_BINARY, HELISIM_BINARY, "run", scenario.c_str(), "--out", dir.c_str(), "--duration", "60",
-            "--no-plots", static_cast<char*>(nullptr));
-      _exit(127);
-    }
     int st = 0;
     auto t0 = std::chrono::steady_clock::now();
     bool armed = !points[i].after_log_started;
