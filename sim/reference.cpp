@@ -257,6 +257,12 @@ void ReferenceTrajectory::AddSetpoint(double t0, const Eigen::Vector3d& p, const
 void ReferenceTrajectory::AddMission(const Mission& mission, const ReferenceLimits& l) {
   double t = std::max(mission.start, EndTime());
   auto after = [&](double hold) { t = std::max(t, EndTime()) + hold; };
+  // a straight leg to p (held the item's hold time there), a waypoint of the plot
+  auto leg = [&](const MissionItem& it, const Eigen::Vector3d& p, double speed, double climb_rate) {
+    Move(t, p, speed, climb_rate, l);
+    after(it.hold);
+    waypoints_.push_back(p);
+  };
   for (const MissionItem& it : mission.items) {
     switch (it.type) {
       case MissionItemType::kWaypoint: {
@@ -279,24 +285,16 @@ void ReferenceTrajectory::AddMission(const Mission& mission, const ReferenceLimi
           const ReferenceSample cur = Sample(t);
           const Eigen::Vector3d fwd(std::cos(cur.heading), std::sin(cur.heading), 0.0);
           const Eigen::Vector3d far = cur.p_W + it.distance * fwd;
-          Move(t, far, it.speed, l.max_climb_rate, l);
-          after(it.hold);
-          waypoints_.push_back(far);
-          Move(t, cur.p_W, it.speed, l.max_climb_rate, l);
-          after(it.hold);
-          waypoints_.push_back(cur.p_W);
+          leg(it, far, it.speed, l.max_climb_rate);
+          leg(it, cur.p_W, it.speed, l.max_climb_rate);
         }
         break;
       case MissionItemType::kUpDown:
         for (int r = 0; r < it.repeat; ++r) {
           const ReferenceSample cur = Sample(t);
           const Eigen::Vector3d top = cur.p_W - Eigen::Vector3d(0, 0, it.height);
-          Move(t, top, l.max_speed, it.climb_rate, l);
-          after(it.hold);
-          waypoints_.push_back(top);
-          Move(t, cur.p_W, l.max_speed, it.climb_rate, l);
-          after(it.hold);
-          waypoints_.push_back(cur.p_W);
+          leg(it, top, l.max_speed, it.climb_rate);
+          leg(it, cur.p_W, l.max_speed, it.climb_rate);
         }
         break;
     }
